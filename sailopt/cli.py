@@ -1,0 +1,106 @@
+"""The ``sailopt`` command line. Exit codes: 0 success; 1 a check failed or a solver did not
+converge (the result is written and says so); 2 unusable input (message names the field)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from . import __version__
+from .errors import SailoptError, StudyInputError
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports a usage mistake as exit code 2 with one line, like every input error."""
+
+    def error(self, message: str):  # noqa: D401
+        self.print_usage(sys.stderr)
+        raise StudyInputError(message, "sailopt")
+
+
+def _cmd_validate(args) -> int:
+    from .config.loader import load_study
+
+    for path in args.study:
+        study = load_study(path)
+        print(f"{path}: valid {study.kind} study '{study.name}'")
+    return 0
+
+
+def _cmd_run(args) -> int:
+    from .config.loader import load_study
+    from .studies.registry import runner_for, study_dir
+    from .studies.results import run_info, write_bundle
+
+    study = load_study(args.study)
+    out = Path(args.out) if args.out else Path("results") / study.name
+    t0 = time.perf_counter()
+    outcome = runner_for(study.kind)(study, base_dir=study_dir(args.study), quiet=args.quiet)
+    outcome.bundle.result["run"] = run_info(time.perf_counter() - t0)
+    written = write_bundle(out, outcome.bundle)
+    print(outcome.summary)
+    print(f"result written to {written}")
+    if not outcome.ok:
+        for f in outcome.failures:
+            print(f"FAILED: {f}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _cmd_platform(args) -> int:
+    from .studies.platform_calc import run_platform_calculator
+
+    return run_platform_calculator(args)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="sailopt", description=__doc__.splitlines()[0])
+    p.add_argument("--version", action="version", version=f"sailopt {__version__}")
+    sub = p.add_subparsers(dest="command", parser_class=_Parser)
+
+    v = sub.add_parser("validate", help="check study files without running them")
+    v.add_argument("study", nargs="+", help="study YAML file(s)")
+    v.set_defaults(func=_cmd_validate)
+
+    r = sub.add_parser("run", help="run a study and write its result directory")
+    r.add_argument("study", help="study YAML file")
+    r.add_argument("--out", help="result directory (default results/<study name>)")
+    r.add_argument("--quiet", action="store_true", help="no progress output")
+    r.set_defaults(func=_cmd_run)
+
+    k = sub.add_parser(
+        "platform", help="six-leg platform kinematics and statics calculator",
+        description="Pose: upper centroid position X Y Z (m, base frame, origin at the lower "
+        "centroid, Z up) and roll pitch yaw (deg, R = Rz(yaw)·Ry(pitch)·Rx(roll)). Wrench on the "
+        "upper platform about its centroid, base frame (N, N·m). Leg force > 0 = compression.")
+    k.add_argument("--a", type=float, required=True, help="upper triangle side a (m)")
+    k.add_argument("--b", type=float, required=True, help="lower triangle side b (m)")
+    k.add_argument("--height", type=float, required=True, help="home height H (m)")
+    k.add_argument("--home-yaw", type=float, default=60.0, help="upper triangle home yaw (deg)")
+    k.add_argument("--pose", type=float, nargs=6, metavar=("X", "Y", "Z", "ROLL", "PITCH", "YAW"))
+    k.add_argument("--wrench", type=float, nargs=6, metavar=("FX", "FY", "FZ", "MX", "MY", "MZ"))
+    k.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    k.set_defaults(func=_cmd_platform)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if not getattr(args, "func", None):
+            parser.print_help()
+            return 2
+        return args.func(args)
+    except SailoptError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print("interrupted; no result was written", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Typed study configuration: YAML → validated pydantic models (unknown keys forbidden)."""

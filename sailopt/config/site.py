@@ -1,0 +1,68 @@
+"""Site section of a study: air density, shear and the wind-speed distribution."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from .base import Finite, Positive, Strict
+
+IEC_CLASSES = ("I", "II", "III", "IV")
+
+
+class ShearConfig(Strict):
+    """Vertical wind profile. ``power``: v(z) = v_ref (z/z_ref)^exponent (Hellman);
+    ``log``: v(z) = v_ref ln(z/z0)/ln(z_ref/z0)."""
+
+    law: Literal["power", "log"] = "power"
+    exponent: Finite = Field(default=1.0 / 7.0, ge=0.0, le=1.0)
+    roughness_m: Positive = 0.03
+    reference_height_m: Positive = 10.0
+
+
+class WindDistributionConfig(Strict):
+    """Long-term distribution of the hub-height wind speed.
+    ``rayleigh`` needs ``mean_m_s``; ``weibull`` needs ``scale_m_s`` and ``shape``."""
+
+    distribution: Literal["rayleigh", "weibull"] = "rayleigh"
+    mean_m_s: Positive | None = 4.0
+    scale_m_s: Positive | None = None
+    shape: Positive | None = None
+
+    @model_validator(mode="after")
+    def _complete(self):
+        if self.distribution == "weibull" and (self.scale_m_s is None or self.shape is None):
+            raise ValueError("distribution 'weibull' needs both scale_m_s and shape")
+        if self.distribution == "rayleigh" and self.mean_m_s is None:
+            raise ValueError("distribution 'rayleigh' needs mean_m_s")
+        return self
+
+
+class SiteConfig(Strict):
+    """Air and wind at the site. Give at most one way of fixing the air density:
+    ``air_density_kg_m3``; or ``temperature_K`` with ``pressure_Pa``; or ``altitude_m`` (ISA).
+    None of them: ISA sea level, 1.225 kg/m³."""
+
+    air_density_kg_m3: Positive | None = None
+    temperature_K: Positive | None = None
+    pressure_Pa: Positive | None = None
+    altitude_m: Finite | None = Field(default=None, ge=-500, le=11000)
+    shear: ShearConfig = ShearConfig()
+    wind: WindDistributionConfig = WindDistributionConfig()
+    iec_class: Literal["I", "II", "III", "IV"] = "IV"
+
+    @model_validator(mode="after")
+    def _one_density_route(self):
+        routes = [
+            self.air_density_kg_m3 is not None,
+            self.temperature_K is not None or self.pressure_Pa is not None,
+            self.altitude_m is not None,
+        ]
+        if sum(routes) > 1:
+            raise ValueError(
+                "give only one of air_density_kg_m3, (temperature_K and pressure_Pa), altitude_m"
+            )
+        if (self.temperature_K is None) != (self.pressure_Pa is None):
+            raise ValueError("temperature_K and pressure_Pa must be given together")
+        return self

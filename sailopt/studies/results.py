@@ -1,0 +1,173 @@
+"""Result directories: result.json plus CSV tables, written atomically.
+
+Everything is first written into a hidden sibling folder and moved into place with ``os.replace``
+only when complete, so an interrupted run leaves either the previous result or none — never a half
+file. JSON is written with sorted keys and no NaN (non-finite numbers become null and are listed
+under ``non_finite``), so the same study gives the same bytes apart from the ``run`` block.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import platform
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import __version__
+
+_SAFE_NAME = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.")
+
+
+def versions() -> dict[str, str]:
+    import casadi
+
+    return {"sailopt": __version__, "casadi": casadi.__version__, "numpy": np.__version__,
+            "python": platform.python_version()}
+
+
+def _clean(obj: Any, where: str, bad: list[str]) -> Any:
+    if isinstance(obj, dict):
+        return {str(k): _clean(v, f"{where}.{k}" if where else str(k), bad) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v, f"{where}[{i}]", bad) for i, v in enumerate(obj)]
+    if isinstance(obj, np.ndarray):
+        return _clean(obj.tolist(), where, bad)
+    if isinstance(obj, (np.floating, float)):
+        x = float(obj)
+        if not math.isfinite(x):
+            bad.append(where)
+            return None
+        return x
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, (np.bool_,)):
+        return bool(obj)
+    return obj
+
+
+def to_json_text(obj: dict) -> str:
+    """Deterministic JSON (sorted keys, finite numbers only, trailing newline)."""
+    bad: list[str] = []
+    cleaned = _clean(obj, "", bad)
+    if bad:
+        cleaned["non_finite"] = sorted(set(cleaned.get("non_finite", [])) | set(bad))
+    return json.dumps(cleaned, indent=2, sort_keys=True, allow_nan=False) + "\n"
+
+
+def csv_text(header: list[str], rows: list[list[Any]]) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(header)
+    for r in rows:
+        w.writerow([f"{x:.10g}" if isinstance(x, float) else x for x in r])
+    return buf.getvalue()
+
+
+@dataclass
+class ResultBundle:
+    """All files of one result directory, assembled in memory before anything touches the disk."""
+
+    result: dict
+    tables: dict[str, tuple[list[str], list[list[Any]]]] = field(default_factory=dict)
+    files: dict[str, bytes] = field(default_factory=dict)
+
+    def add_table(self, name: str, header: list[str], rows: list[list[Any]]) -> None:
+        self.tables[name] = (header, rows)
+
+
+def _check_name(name: str) -> None:
+    if not name or set(name) - _SAFE_NAME or name.startswith("."):
+        raise ValueError(f"result file name {name!r} is not a plain file name")
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write one file atomically (temp file in the same folder, fsync, os.replace)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def write_bundle(out_dir: str | Path, bundle: ResultBundle) -> Path:
+    """Write ``bundle`` as the directory ``out_dir``, replacing any previous result atomically."""
+    out = Path(out_dir).resolve()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.tmp-"))
+    try:
+        (staging / "result.json").write_text(to_json_text(bundle.result), encoding="utf-8")
+        for name, (header, rows) in bundle.tables.items():
+            _check_name(name)
+            (staging / f"{name}.csv").write_text(csv_text(header, rows), encoding="utf-8")
+        for name, data in bundle.files.items():
+            _check_name(name)
+            (staging / name).write_bytes(data)
+        _keep_subfolders(out, staging)
+        old = None
+        if out.exists():
+            old = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.old-"))
+            os.replace(out, old / "previous")
+        os.replace(staging, out)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
+    return out
+
+
+def _keep_subfolders(out: Path, staging: Path) -> None:
+    """Per-point files of resumable studies live in ``points/``; carry them into the new result."""
+    points = out / "points"
+    if points.is_dir():
+        shutil.copytree(points, staging / "points")
+
+
+def run_info(wall_time_s: float) -> dict:
+    """The part of result.json that may differ between identical runs (time stamp, timing, machine).
+    No paths: results are committed and must not name a folder of the machine that made them."""
+    import datetime
+
+    return {
+        "finished_utc": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"),
+        "wall_time_s": round(wall_time_s, 3),
+        "machine": platform.machine(),
+        "system": platform.system(),
+    }
+
+
+def quantity(value: Any, unit: str, description: str = "") -> dict:
+    """Design value with its unit, as stored in result.json."""
+    out = {"value": value, "unit": unit}
+    if description:
+        out["description"] = description
+    return out
+
+
+def constraint(name: str, value: float, lower: float | None, upper: float | None, unit: str,
+               tol: float = 1e-9) -> dict:
+    """A constraint record; ``satisfied`` allows a relative slack ``tol``."""
+    scale = max(1.0, abs(value))
+    ok = (lower is None or value >= lower - tol * scale) and (
+        upper is None or value <= upper + tol * scale)
+    margin = min([x for x in (
+        None if lower is None else value - lower,
+        None if upper is None else upper - value) if x is not None], default=None)
+    return {"name": name, "value": value, "lower": lower, "upper": upper, "unit": unit,
+            "satisfied": bool(ok), "margin": margin}
