@@ -26,11 +26,14 @@ class SizingTargets(Strict):
 class LoadCases(Strict):
     """Poses at which the platform is checked: the tilt limit β (deg) reached about the working
     body's mass centre, for ``n_wind_directions`` directions α evenly spread over 360° and
-    ``n_tilts`` tilts from 0 to β."""
+    ``n_tilts`` tilts from 0 to max(β, β_M)."""
 
     tilt_deg: Annotated[float, Field(gt=0, le=30, allow_inf_nan=False)] = 10.0
     n_wind_directions: Annotated[int, Field(ge=1, le=720)] = 36
     n_tilts: Annotated[int, Field(ge=1, le=50)] = 5
+    fold_speed_m_s: Annotated[float, Field(gt=0, le=60, allow_inf_nan=False)] | None = 20.0
+    """Also load the largest sizing (lowest design speed) unfolded at this speed, the highest
+    operating wind before the sail folds (seed 001 §4: 20 m/s); null to skip."""
 
 
 class StudyCommon(Strict):

@@ -54,7 +54,8 @@ def _vector3(name: str, v):
 
 def check_rotation_matrix(name: str, R):
     """Validate a rotation matrix: numeric ones must be 3×3, finite, orthonormal with det +1
-    (tolerance 1e-6); symbolic ones only need the shape. Returns numpy (3,3) or the CasADi matrix."""
+    (tolerance 1e-6); symbolic ones only need the shape. Returns numpy (3, 3) or the CasADi
+    matrix."""
     if is_symbolic(R):
         if R.shape != (3, 3):
             raise ValueError(f"{name} must be 3×3, got shape {R.shape}")

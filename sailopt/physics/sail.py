@@ -1,12 +1,12 @@
 """Torus sail: geometry, seed sizing and the flow-breakdown angle.
 
 The sail is a torus of revolution about a vertical axis (at zero mast tilt) whose meridian section
-is an aerofoil-like shape: radial chord c = (D − d)/2 from the outer edge (the windward leading edge)
-to the inner edge, height (maximum thickness) h at the *crest*, a fraction ``crest_position`` of c
-from the outer edge.  Plain functions take (D, d, h, ...) and evaluate on floats, numpy arrays and
-CasADi symbols, so an NLP can use D, d, h as decision variables; :class:`TorusSail` is the validated
-float view.  Sources: seed 000 = Sholanov et al. 2020 (IJRER), seed 001 = Sholanov et al. 2018
-(EAI Energy Web).
+is an aerofoil-like shape: radial chord c = (D − d)/2 from the outer edge (the aerofoil's leading
+edge) to the inner edge, height (maximum thickness) h at the *crest*, a fraction
+``crest_position`` of c from the outer edge.  Plain functions take (D, d, h, ...) and evaluate on
+floats, numpy arrays and CasADi symbols, so an NLP can use D, d, h as decision variables;
+:class:`TorusSail` is the validated float view.  Sources: seed 000 = Sholanov et al. 2020 (IJRER),
+seed 001 = Sholanov et al. 2018 (EAI Energy Web).
 """
 
 from __future__ import annotations

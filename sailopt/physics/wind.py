@@ -5,9 +5,10 @@ operating gust, the pulsating wind) evaluates on floats / numpy arrays and on Ca
 :mod:`sailopt.backend`.  Table look-ups, the Weibull scale from a mean (Γ function) and the
 turbulence time series are numeric only.
 
-Sources: IEC 61400-1 ed.3 §6.3 (turbulence, Kaimal, EOG), IEC 61400-2 §6.3 (small-turbine classes),
-IEC 61400-12-1 §8 (method of bins, AEP, air density), ISA (ISO 2533) troposphere, seed 000 §3 (the
-Hellman law, the "pulsating load"), seed 001 §4 (pulsation period).  See the project's physics.md.
+Sources: IEC 61400-1 ed.3 §6.3 and its informative Kaimal annex, IEC 61400-2 (small-turbine
+classes), IEC 61400-12-1 (method of bins, AEP, air density), as quoted in the project's physics.md
+[std] (clause numbers to be checked against the purchased texts); ISA (ISO 2533) troposphere;
+seed 000 §3 (the Hellman law, the "pulsating load"), seed 001 §4 (pulsation period).
 """
 
 from __future__ import annotations
@@ -69,9 +70,9 @@ IEC61400_1_IREF = MappingProxyType({"A+": 0.18, "A": 0.16, "B": 0.14, "C": 0.12}
 """Turbulence intensity I_ref at 15 m/s by category, IEC 61400-1 ed.4 table 1 (A+ new in ed.4)."""
 
 KAIMAL_SIGMA_RATIO = MappingProxyType({"u": 1.0, "v": 0.8, "w": 0.5})
-"""σ_k / σ_1 for the longitudinal, lateral, vertical components, IEC 61400-1 annex C."""
+"""σ_k / σ_1 for the longitudinal, lateral, vertical components (IEC 61400-1 Kaimal model)."""
 KAIMAL_LENGTH_RATIO = MappingProxyType({"u": 8.1, "v": 2.7, "w": 0.66})
-"""Integral scale L_k / Λ_1 per component, IEC 61400-1 annex C table C.1."""
+"""Integral scale L_k / Λ_1 per component (IEC 61400-1 Kaimal model table)."""
 
 EOG_PERIOD_S = 10.5
 """Duration T of the extreme operating gust, IEC 61400-1 ed.3 §6.3.2.2."""
@@ -304,7 +305,7 @@ def _bin_weights(bin_speeds_m_s, cdf):
 
 
 def aep_method_of_bins_J(bin_speeds_m_s, power_W, cdf: Callable, hours_per_year=8760.0):
-    """Annual energy production in J by the method of bins (IEC 61400-12-1 §8.3, eq. 8).
+    """Annual energy production in J by the method of bins (IEC 61400-12-1 §8.3).
 
     AEP = N_h · 3600 · Σ_{i=1..N} [F(V_i) − F(V_{i−1})] (P_{i−1} + P_i)/2.  As the standard sets,
     the sum starts at V_0 = V_1 − ΔV (ΔV = V_2 − V_1, floored at 0 m/s) with P_0 = 0 W, and nothing
@@ -404,31 +405,31 @@ def turbulence_category_iref(category: str) -> float:
 
 
 def normal_turbulence_sigma1_iec61400_1(v_hub_m_s, i_ref):
-    """Longitudinal σ_1 = I_ref (0.75 V_hub + 5.6) in m/s (IEC 61400-1 ed.3 §6.3.1.3, eq. 11)."""
+    """Longitudinal σ_1 = I_ref (0.75 V_hub + 5.6) in m/s (IEC 61400-1 ed.3 §6.3.1.3, NTM)."""
     _nonnegative("v_hub_m_s", v_hub_m_s)
     _positive("i_ref", i_ref)
     return i_ref * (0.75 * v_hub_m_s + 5.6)
 
 
 def turbulence_scale_m(z_hub_m):
-    """Turbulence scale parameter Λ_1 = 0.7 min(z_hub, 60 m) in m (IEC 61400-1 ed.3 §6.3, eq. 5)."""
+    """Turbulence scale parameter Λ_1 = 0.7 min(z_hub, 60 m) in m (IEC 61400-1 ed.3 §6.3)."""
     _positive("z_hub_m", z_hub_m)
     return 0.7 * _fmin(z_hub_m, 60.0)
 
 
 def kaimal_sigma_m_s(sigma1_m_s, component: str = "u"):
-    """Standard deviation σ_k in m/s of component "u", "v" or "w" (IEC 61400-1 annex C)."""
+    """Standard deviation σ_k in m/s of component "u", "v" or "w" (IEC 61400-1 Kaimal model)."""
     _nonnegative("sigma1_m_s", sigma1_m_s)
     return _lookup(KAIMAL_SIGMA_RATIO, component, "component") * sigma1_m_s
 
 
 def kaimal_length_scale_m(z_hub_m, component: str = "u"):
-    """Integral scale L_k = (8.1, 2.7, 0.66) Λ_1 in m of component "u", "v", "w" (annex C)."""
+    """Integral scale L_k = (8.1, 2.7, 0.66) Λ_1 in m of component "u", "v", "w" (IEC 61400-1)."""
     return _lookup(KAIMAL_LENGTH_RATIO, component, "component") * turbulence_scale_m(z_hub_m)
 
 
 def kaimal_psd(f_Hz, v_hub_m_s, sigma_m_s, length_scale_m):
-    """One-sided Kaimal spectrum S(f) = (4σ²L/V)/(1 + 6fL/V)^(5/3) in m²/s (IEC 61400-1 eq. C.2).
+    """One-sided Kaimal spectrum S(f) = (4σ²L/V)/(1 + 6fL/V)^(5/3) in m²/s (IEC 61400-1).
 
     ∫_0^∞ S df = σ²; f in Hz, V_hub and σ in m/s, L in m.
     """
@@ -475,7 +476,7 @@ def extreme_operating_gust_amplitude_m_s(v_hub_m_s, sigma1_m_s, v_e1_m_s, rotor_
                                          length_scale_m):
     """EOG magnitude V_gust = min{1.35 (V_e1 − V_hub); 3.3 σ_1/(1 + 0.1 D/Λ_1)} in m/s.
 
-    IEC 61400-1 ed.3 §6.3.2.2 eq. 16; D is the rotor (here: sail) diameter, Λ_1 the turbulence
+    IEC 61400-1 ed.3 §6.3.2.2; D is the rotor (here: sail) diameter, Λ_1 the turbulence
     scale parameter of :func:`turbulence_scale_m`, both in m.
     """
     _nonnegative("v_hub_m_s", v_hub_m_s)
@@ -489,7 +490,7 @@ def extreme_operating_gust_amplitude_m_s(v_hub_m_s, sigma1_m_s, v_e1_m_s, rotor_
 
 def extreme_operating_gust(t_s, v_hub_m_s, sigma1_m_s, v_e1_m_s, rotor_diameter_m,
                            length_scale_m, period_s=EOG_PERIOD_S):
-    """Wind speed in m/s during the IEC 61400-1 extreme operating gust (ed.3 §6.3.2.2 eq. 17).
+    """Wind speed in m/s during the IEC 61400-1 extreme operating gust (ed.3 §6.3.2.2).
 
     V(t) = V_hub − 0.37 V_gust sin(3πt/T)(1 − cos(2πt/T)) for 0 ≤ t ≤ T, V_hub otherwise: a dip,
     a rise to V_hub + 0.74 V_gust at t = T/2, a dip, symmetric about T/2.  t in s (CasADi-capable;
