@@ -39,6 +39,9 @@ def _cmd_run(args) -> int:
     t0 = time.perf_counter()
     outcome = runner_for(study.kind)(study, base_dir=study_dir(args.study), quiet=args.quiet)
     outcome.bundle.result["run"] = run_info(time.perf_counter() - t0)
+    from .reports.document import report_files
+
+    outcome.bundle.files.update(report_files(outcome.bundle.result, outcome.bundle.tables))
     written = write_bundle(out, outcome.bundle)
     print(outcome.summary)
     print(f"result written to {written}")
@@ -46,6 +49,22 @@ def _cmd_run(args) -> int:
         for f in outcome.failures:
             print(f"FAILED: {f}", file=sys.stderr)
         return 1
+    return 0
+
+
+def _cmd_report(args) -> int:
+    import json
+
+    from .reports.document import regenerate_report
+
+    d = Path(args.result_dir)
+    if not (d / "result.json").is_file():
+        raise StudyInputError("no result.json in this folder", str(d))
+    try:
+        written = regenerate_report(d)
+    except (json.JSONDecodeError, KeyError, ValueError) as exc:
+        raise StudyInputError(f"result.json is not a usable sailopt result ({exc})", str(d)) from None
+    print(f"report regenerated: {', '.join(p.name for p in written)}")
     return 0
 
 
@@ -69,6 +88,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--out", help="result directory (default results/<study name>)")
     r.add_argument("--quiet", action="store_true", help="no progress output")
     r.set_defaults(func=_cmd_run)
+
+    rp = sub.add_parser("report", help="regenerate report.html / report.md of a result directory")
+    rp.add_argument("result_dir", help="a result directory written by 'sailopt run'")
+    rp.set_defaults(func=_cmd_report)
 
     k = sub.add_parser(
         "platform", help="six-leg platform kinematics and statics calculator",

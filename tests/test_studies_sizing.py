@@ -124,3 +124,28 @@ def test_platform_calculator_reports_singular_pose(capsys):
 def test_platform_calculator_bad_input_exit_2(capsys):
     assert main(["platform", "--a", "-1", "--b", "1", "--height", "1"]) == 2
     assert "--a: must be a positive length" in capsys.readouterr().err
+
+
+def test_report_is_self_contained_and_regenerates(seed_result, tmp_path):
+    """report.html embeds its figures (opens offline), report.md lists every constraint, and
+    'sailopt report' regenerates both from the directory alone."""
+    import shutil
+
+    out, res = seed_result
+    html_text = (out / "report.html").read_text()
+    assert html_text.count("data:image/png;base64,") == 3
+    assert "src='http" not in html_text and 'src="http' not in html_text
+    md = (out / "report.md").read_text()
+    for c in res["constraints"]:
+        assert c["name"] in md
+    assert "EXCEEDS DRAG-DEVICE BOUND" in md
+    copy = tmp_path / "copy"
+    shutil.copytree(out, copy)
+    (copy / "report.md").unlink()
+    assert main(["report", str(copy)]) == 0
+    assert (copy / "report.md").read_text() == md
+
+
+def test_report_of_missing_result_exit_2(tmp_path, capsys):
+    assert main(["report", str(tmp_path)]) == 2
+    assert "no result.json" in capsys.readouterr().err

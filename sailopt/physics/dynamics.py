@@ -1,0 +1,458 @@
+"""Consistent 6-DOF dynamics of the working body on the six-leg platform (issue "Working-body
+dynamics", part 2), written once for floats/numpy and CasADi SX/MX.
+
+Frames and signs follow :mod:`sailopt.physics.platform`: base frame at the lower centroid, Z up;
+pose (p, R) with p the upper centroid and R = Rz(yaw)·Ry(pitch)·Rx(roll); wind direction α gives
+the downwind unit vector d̂ = (−sin α, cos α, 0); leg forces are compression positive.
+
+* **State** x (12): p (m), roll, pitch, yaw (rad), v_p = ṗ (m/s, base frame), ω (rad/s, base
+  frame). **Controls** (7): windage u ∈ [u_min, 1] (fraction of the sail area exposed) and six
+  preloads l_c (m, :mod:`sailopt.physics.legs`). **Wind** (2): speed V at the shear reference
+  height (m/s) and direction α (rad).
+* **Newton–Euler about the moving reference point p.** With r = R·[0, 0, L_s] the arm from p to
+  the mass centre c, a_c = a_p + ω̇ × r + ω × (ω × r). Newton m a_c = F gives
+  m a_p − m[r]× ω̇ = F − m ω × (ω × r). Euler about c, I_c ω̇ + ω × (I_c ω) = M_p − r × F
+  (I_c = R I_c,body Rᵀ), with r × F = m r × a_c and r × (ω̇ × r) = [r]×ᵀ[r]× ω̇, gives
+  m[r]× a_p + I_p ω̇ = M_p − ω × (I_p ω) with I_p = I_c + m[r]×ᵀ[r]× (the Jacobi identity turns
+  m r × (ω × (ω × r)) into m ω × ([r]×ᵀ[r]× ω)). So
+  [[m I, −m[r]×], [m[r]×, I_p]]·[a_p; ω̇] = [F − m ω × (ω × r); M_p − ω × (I_p ω)]
+  (:func:`mass_matrix`). It is solved by block elimination: adding r × (row 1) to row 2 leaves
+  I_c ω̇ = M' − r × F' (Euler about the mass centre), then a_p = F'/m + r × ω̇.
+* **Attitude kinematics** (ZYX): ω = E(rpy)·[ṙoll, ṗitch, ẏaw] with
+  E = [[cψ cθ, −sψ, 0], [sψ cθ, cψ, 0], [−sθ, 0, 1]] (ψ yaw, θ pitch); E is singular only at
+  pitch = ±90°, far outside the working range (tilts of ≈ ±10°, seed 000 §3.1).
+* **Aerodynamics** (consistent model, replacing seed 000 eq. 4 and seed 001 eqs. 3–5): site wind
+  V(z) = V (z/z_ref)^a (Hellman) at the aerodynamic centre's height above ground, apparent wind
+  w = V(z) d̂ − (v_p + ω × r_a), r_a = R·[0, 0, h_a]; torus axis n = R ẑ; incidence
+  θ = asin(ŵ·n) = atan2(w·n, |w − (w·n) n|) (> 0 when the upwind edge is raised: a downwind lean
+  φ > 0 in still air gives θ = φ); drag q S u C_D along ŵ, lift q S u C_L along the unit part of
+  n normal to ŵ, q = ½ρ|w|²; u the effective windage (:func:`effective_windage`). The force acts
+  at the aerodynamic centre (no pitching moment). |w| and |w − (w·n)n| are regularised as
+  √(|·|² + ε²) (ε = ``speed_smoothing_m_s``) so the model is smooth in still air and where n ∥ w.
+
+Powers and energies (:func:`powers`, :func:`energies`) close the balance
+d(T + V_g + V_legs)/dt = P_aero − P_PTO − P_friction + P_preload, P_preload = Σ k e l̇_c with
+e = L − L_free + l_c (the work of the preload actuator).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import casadi as ca
+import numpy as np
+
+from sailopt import backend as B
+from sailopt.physics.body import GRAVITY_M_S2, MassProperties
+from sailopt.physics.legs import (
+    LegModel,
+    electrical_power_W,
+    friction_power_W,
+    leg_force_N,
+    leg_potential_J,
+    pto_power_W,
+)
+from sailopt.physics.platform import PlatformGeometry, jacobian, leg_lengths_m
+from sailopt.physics.rotations import downwind_unit_vector, rotation_from_rpy, skew
+from sailopt.physics.wind import shear_power_law
+
+STATE_SIZE = 12
+CONTROL_SIZE = 7
+WIND_SIZE = 2
+STATE_NAMES = ("x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad",
+               "vx_m_s", "vy_m_s", "vz_m_s", "wx_rad_s", "wy_rad_s", "wz_rad_s")
+
+
+def _finite(name: str, value, low=-math.inf, high=math.inf, allowed: str = "finite") -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number ({allowed}), got {value!r}") from None
+    if not (math.isfinite(v) and low <= v <= high):
+        raise ValueError(f"{name} must be {allowed}, got {value!r}")
+    return v
+
+
+@dataclass(frozen=True, eq=False)
+class StationModel:
+    """Everything the dynamics needs, SI units.
+
+    ``geometry`` platform; ``legs`` six :class:`LegModel` ordered like ``geometry.legs``;
+    ``mass`` the working body (mass centre ``com_height_m`` = L_s above the upper centroid);
+    ``aero`` a model with ``coefficients(incidence_rad) → (c_lift, c_drag)`` on the area
+    ``sail_area_m2`` (m², the area those coefficients refer to); ``aero_centre_height_m`` h_a (m
+    above the upper centroid, on the mast); windage bounds ``windage_min`` u_min … 1; above
+    ``fold_speed_m_s`` (seed 001 §4: 20 m/s) the windage goes to ``folded_windage`` over
+    ``fold_width_m_s``; shear ``shear_reference_height_m`` z_ref (m above ground) and
+    ``shear_exponent`` a; ``base_height_m`` height of the base-frame origin above ground (m);
+    ``air_density_kg_m3``; ``speed_smoothing_m_s`` ε of the aerodynamic regularisation (m/s)."""
+
+    geometry: PlatformGeometry
+    legs: Sequence[LegModel]
+    mass: MassProperties
+    aero: object
+    sail_area_m2: float
+    aero_centre_height_m: float
+    windage_min: float = 0.1
+    fold_speed_m_s: float = 20.0
+    folded_windage: float = 0.0
+    fold_width_m_s: float = 0.5
+    shear_reference_height_m: float = 10.0
+    shear_exponent: float = 1.0 / 7.0
+    base_height_m: float = 0.0
+    air_density_kg_m3: float = 1.225
+    speed_smoothing_m_s: float = 1e-3
+
+    def __post_init__(self):
+        if not isinstance(self.geometry, PlatformGeometry):
+            raise ValueError(f"geometry must be a PlatformGeometry, got {self.geometry!r}")
+        legs = tuple(self.legs)
+        if len(legs) != 6 or not all(isinstance(leg, LegModel) for leg in legs):
+            raise ValueError(f"legs must be 6 LegModel instances, got {self.legs!r}")
+        object.__setattr__(self, "legs", legs)
+        if not isinstance(self.mass, MassProperties):
+            raise ValueError(f"mass must be MassProperties, got {self.mass!r}")
+        _finite("mass.mass_kg", self.mass.mass_kg, 1e-300, math.inf, "finite and > 0 kg")
+        inertia = np.asarray(self.mass.inertia_com_kg_m2, dtype=float)
+        if inertia.shape != (3, 3) or not np.all(np.isfinite(inertia)) or np.min(
+                np.linalg.eigvalsh(0.5 * (inertia + inertia.T))) <= 0.0:
+            raise ValueError("mass.inertia_com_kg_m2 must be a finite symmetric positive definite "
+                             f"3×3 matrix (kg·m²), got {self.mass.inertia_com_kg_m2!r}")
+        if not callable(getattr(self.aero, "coefficients", None)):
+            raise ValueError(f"aero must have coefficients(incidence_rad), got {self.aero!r}")
+        _finite("sail_area_m2", self.sail_area_m2, 1e-300, math.inf, "finite and > 0 m²")
+        _finite("aero_centre_height_m", self.aero_centre_height_m)
+        _finite("windage_min", self.windage_min, 0.0, 1.0, "in [0, 1]")
+        _finite("folded_windage", self.folded_windage, 0.0, 1.0, "in [0, 1]")
+        for name in ("fold_speed_m_s", "fold_width_m_s", "shear_reference_height_m",
+                     "air_density_kg_m3", "speed_smoothing_m_s"):
+            _finite(name, getattr(self, name), 1e-300, math.inf, "finite and > 0")
+        _finite("shear_exponent", self.shear_exponent, 0.0, 1.0, "in [0, 1]")
+        _finite("base_height_m", self.base_height_m, 0.0, math.inf, "finite and >= 0 m")
+
+    @property
+    def inertia_inverse_body_per_kg_m2(self) -> np.ndarray:
+        """I_c,body⁻¹ (1/(kg·m²)), body axes."""
+        return np.linalg.inv(np.asarray(self.mass.inertia_com_kg_m2, dtype=float))
+
+
+class BodyMotion(NamedTuple):
+    """Pose and twist: p_m (3), R (3×3), v_m_s (3, of the upper centroid), omega_rad_s (3)."""
+
+    p_m: object
+    R: object
+    v_m_s: object
+    omega_rad_s: object
+
+
+class AeroLoad(NamedTuple):
+    """Aerodynamic force (N, base frame) applied at ``arm_m`` from p (m); velocity of the
+    aerodynamic centre (m/s), apparent wind (m/s), incidence (rad), effective windage (-)."""
+
+    force_N: object
+    arm_m: object
+    centre_velocity_m_s: object
+    apparent_wind_m_s: object
+    incidence_rad: object
+    windage: object
+
+
+class LegState(NamedTuple):
+    """Per-leg lengths (m), rates (m/s) and compression-positive forces (N); J the 6×6 Jacobian."""
+
+    lengths_m: object
+    rates_m_s: object
+    forces_N: object
+    jacobian: object
+
+
+class Loads(NamedTuple):
+    """Wrenches [F (N); M about p (N·m)] on the working body, base frame."""
+
+    gravity: object
+    legs: object
+    aero: object
+    total: object
+
+
+class Energies(NamedTuple):
+    """Kinetic, gravity-potential (zero at base height) and leg spring/end-stop energies (J)."""
+
+    kinetic_J: object
+    gravity_J: object
+    leg_potential_J: object
+
+    @property
+    def total_J(self):
+        return self.kinetic_J + self.gravity_J + self.leg_potential_J
+
+
+class Powers(NamedTuple):
+    """Aerodynamic power into the body F·v_ac, PTO Σ c L̇², electrical η Σ c L̇², friction and
+    preload-actuator power Σ k e l̇_c (W)."""
+
+    aero_W: object
+    pto_W: object
+    electrical_W: object
+    friction_W: object
+    preload_W: object
+
+
+# --- input handling ---------------------------------------------------------------------------
+
+
+def _vector(name: str, v, n: int):
+    if B.is_symbolic(v):
+        if v.numel() != n:
+            raise ValueError(f"{name} must have {n} entries, got shape {v.shape}")
+        return ca.reshape(v, n, 1)
+    arr = np.asarray(v.full() if isinstance(v, ca.DM) else v, dtype=float).ravel()
+    if arr.shape != (n,) or not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be a finite vector of {n} entries, got {v!r}")
+    return arr
+
+
+def _lift(*vectors):
+    """All numeric if none is symbolic, else every one of the symbolic kind (SX or MX)."""
+    kinds = [type(v) for v in vectors if B.is_symbolic(v)]
+    if not kinds:
+        return vectors
+    kind = ca.MX if ca.MX in kinds else ca.SX
+    return tuple(v if isinstance(v, kind) else kind(ca.DM(v)) for v in vectors)
+
+
+def _check_windage(model: StationModel, windage) -> None:
+    if not B.is_symbolic(windage):
+        _finite("windage", windage, model.windage_min, 1.0, f"in [u_min = {model.windage_min}, 1]")
+
+
+def _check_wind(wind) -> None:
+    if not B.is_symbolic(wind):
+        _finite("wind speed V (wind[0], m/s)", wind[0], 0.0, math.inf, "finite and >= 0 m/s")
+
+
+def state_vector(p_m, rpy_rad, v_m_s=(0.0, 0.0, 0.0), omega_rad_s=(0.0, 0.0, 0.0)):
+    """x = [p (m); roll, pitch, yaw (rad); v_p (m/s); ω (rad/s)] (12)."""
+    return B.vertcat(_vector("p_m", p_m, 3), _vector("rpy_rad", rpy_rad, 3),
+                     _vector("v_m_s", v_m_s, 3), _vector("omega_rad_s", omega_rad_s, 3))
+
+
+def controls_vector(windage, preloads_m=0.0):
+    """[u; l_c (6, m)]; a scalar preload applies to every leg."""
+    if not B.is_symbolic(preloads_m):
+        lc = np.asarray(preloads_m, dtype=float).ravel()
+        preloads_m = np.full(6, lc[0]) if lc.size == 1 else lc
+    return B.vertcat(windage, _vector("preloads_m", preloads_m, 6))
+
+
+def motion_from_state(x) -> BodyMotion:
+    """(p, R, v_p, ω) of the 12-state ``x``."""
+    x = _vector("x", x, STATE_SIZE)
+    return BodyMotion(x[0:3], rotation_from_rpy(x[3], x[4], x[5]), x[6:9], x[9:12])
+
+
+# --- kinematics -------------------------------------------------------------------------------
+
+
+def angular_velocity_rad_s(rpy_rad, rpy_rates_rad_s):
+    """ω (base frame, rad/s) = E(rpy)·[ṙoll, ṗitch, ẏaw] for R = Rz(ψ)Ry(θ)Rx(φ)."""
+    _, th, psi = (rpy_rad[i] for i in range(3))
+    dr, dp, dy = (rpy_rates_rad_s[i] for i in range(3))
+    cp, sp, ct, st = B.cos(psi), B.sin(psi), B.cos(th), B.sin(th)
+    return B.vertcat(cp * ct * dr - sp * dp, sp * ct * dr + cp * dp, -st * dr + dy)
+
+
+def rpy_rates_rad_s(rpy_rad, omega_rad_s):
+    """[ṙoll, ṗitch, ẏaw] (rad/s) = E(rpy)⁻¹ ω; singular only at pitch = ±90°."""
+    _, th, psi = (rpy_rad[i] for i in range(3))
+    wx, wy, wz = (omega_rad_s[i] for i in range(3))
+    cp, sp = B.cos(psi), B.sin(psi)
+    horizontal = cp * wx + sp * wy
+    roll_rate = horizontal / B.cos(th)
+    return B.vertcat(roll_rate, -sp * wx + cp * wy, wz + B.sin(th) * roll_rate)
+
+
+def _point_velocity(motion: BodyMotion, arm):
+    return motion.v_m_s + B.cross(motion.omega_rad_s, arm)
+
+
+def mass_centre_arm_m(model: StationModel, R):
+    """r = R·[0, 0, L_s] (m): from the upper centroid to the mass centre."""
+    return model.mass.com_height_m * R[:, 2]
+
+
+def aero_centre_arm_m(model: StationModel, R):
+    """r_a = R·[0, 0, h_a] (m): from the upper centroid to the aerodynamic centre."""
+    return model.aero_centre_height_m * R[:, 2]
+
+
+def tilt_angle_rad(R):
+    """Angle between the mast axis R ẑ and the vertical (rad, ≥ 0)."""
+    n = R[:, 2]
+    return B.arctan2(B.sqrt(n[0] * n[0] + n[1] * n[1]), n[2])
+
+
+# --- aerodynamics -----------------------------------------------------------------------------
+
+
+def site_wind_m_s(model: StationModel, wind_speed_m_s, height_m):
+    """Wind speed (m/s) at ``height_m`` (m, base frame) by the Hellman law V (z/z_ref)^a with z
+    measured above ground (z = base_height_m + height_m)."""
+    return shear_power_law(wind_speed_m_s, model.base_height_m + height_m,
+                           model.shear_reference_height_m, model.shear_exponent)
+
+
+def effective_windage(model: StationModel, windage, wind_speed_m_s):
+    """Exposed fraction of the sail area (-): u_f + (u − u_f)·(1 − σ((V − V_fold)/w)), the
+    commanded u folded smoothly to u_f above V_fold (seed 001 §4), V at the reference height."""
+    _check_windage(model, windage)
+    open_fraction = 1.0 - B.sigmoid(wind_speed_m_s - model.fold_speed_m_s, model.fold_width_m_s)
+    return model.folded_windage + (windage - model.folded_windage) * open_fraction
+
+
+def aerodynamic_load(model: StationModel, motion: BodyMotion, windage, wind) -> AeroLoad:
+    """Aerodynamic force of the consistent model (module docstring) for the windage u (-) and
+    wind = [V (m/s), α (rad)]; F = ½ρ S u_eff |w| (C_D w + C_L l/|w_t|) with
+    l = |w|² n − (w·n) w (= |w|² times the lift direction's unregularised length) and
+    w_t = w − (w·n) n."""
+    wind = _vector("wind", wind, WIND_SIZE)
+    _check_wind(wind)
+    p, R, v, omega = motion
+    d = downwind_unit_vector(wind[1])
+    n = R[:, 2]
+    arm = aero_centre_arm_m(model, R)
+    centre_velocity = _point_velocity(motion, arm)
+    w = site_wind_m_s(model, wind[0], p[2] + arm[2]) * d - centre_velocity
+    eps2 = model.speed_smoothing_m_s**2
+    w_n = B.dot(w, n)
+    w_t = w - w_n * n
+    w_norm = B.sqrt(B.dot(w, w) + eps2)
+    w_t_norm = B.sqrt(B.dot(w_t, w_t) + eps2)
+    incidence = B.arctan2(w_n, w_t_norm)
+    c_lift, c_drag = model.aero.coefficients(incidence)
+    u = effective_windage(model, windage, wind[0])
+    lift_vector = B.dot(w, w) * n - w_n * w
+    force = (0.5 * model.air_density_kg_m3 * model.sail_area_m2 * u * w_norm
+             * (c_drag * w + (c_lift / w_t_norm) * lift_vector))
+    return AeroLoad(force, arm, centre_velocity, w, incidence, u)
+
+
+# --- legs, loads, accelerations ---------------------------------------------------------------
+
+
+def _leg_state(model: StationModel, motion: BodyMotion, preloads) -> LegState:
+    p, R, v, omega = motion
+    L = leg_lengths_m(model.geometry, p, R)
+    J = jacobian(model.geometry, p, R)
+    rates = B.matmul(J, B.vertcat(v, omega))
+    forces = B.vertcat(*[leg_force_N(leg, L[i], rates[i], preloads[i])
+                         for i, leg in enumerate(model.legs)])
+    return LegState(L, rates, forces, J)
+
+
+def leg_state(model: StationModel, x, preloads_m=0.0) -> LegState:
+    """Leg lengths L (m), rates L̇ = J [v_p; ω] (m/s) and forces (N, compression positive,
+    :func:`sailopt.physics.legs.leg_force_N`) at state ``x`` with preloads l_c (m)."""
+    x = _vector("x", x, STATE_SIZE)
+    lc = controls_vector(1.0, preloads_m)[1:]
+    x, lc = _lift(x, lc)
+    return _leg_state(model, motion_from_state(x), lc)
+
+
+def body_loads(model: StationModel, motion: BodyMotion, controls, wind) -> Loads:
+    """Gravity (at the mass centre), leg (Jᵀ f, seed 000 eq. 18) and aerodynamic wrenches and
+    their sum, each [F (N); M about p (N·m)] in the base frame."""
+    controls = _vector("controls", controls, CONTROL_SIZE)
+    weight = model.mass.mass_kg * GRAVITY_M_S2
+    r = mass_centre_arm_m(model, motion.R)
+    gravity_force = B.vertcat(0.0 * r[0], 0.0 * r[0], -weight + 0.0 * r[0])
+    gravity = B.vertcat(gravity_force, B.cross(r, gravity_force))
+    legs = _leg_state(model, motion, controls[1:7])
+    leg_wrench = B.matmul(legs.jacobian.T, legs.forces_N)
+    aero = aerodynamic_load(model, motion, controls[0], wind)
+    aero_wrench = B.vertcat(aero.force_N, B.cross(aero.arm_m, aero.force_N))
+    return Loads(gravity, leg_wrench, aero_wrench, gravity + leg_wrench + aero_wrench)
+
+
+def _world_inertia(model: StationModel, R):
+    return B.matmul(B.matmul(R, np.asarray(model.mass.inertia_com_kg_m2, dtype=float)), R.T)
+
+
+def mass_matrix(model: StationModel, R):
+    """Generalised mass (6×6) for the velocities [v_p; ω]: [[m I, −m[r]×], [m[r]×, I_p]],
+    I_p = I_c + m [r]×ᵀ[r]× (kg, kg·m, kg·m²); symmetric positive definite."""
+    m = model.mass.mass_kg
+    S = skew(mass_centre_arm_m(model, R))
+    Ip = _world_inertia(model, R) + m * B.matmul(S.T, S)
+    if B.is_symbolic(S, Ip):
+        return ca.vertcat(ca.horzcat(m * ca.DM.eye(3), -m * S), ca.horzcat(m * S, Ip))
+    return np.block([[m * np.eye(3), -m * S], [m * S, Ip]])
+
+
+def accelerations(model: StationModel, motion: BodyMotion, wrench):
+    """(a_p (m/s²), ω̇ (rad/s²)) under the total external wrench [F; M_p] (module docstring)."""
+    m = model.mass.mass_kg
+    R, omega = motion.R, motion.omega_rad_s
+    r = mass_centre_arm_m(model, R)
+    Ic = _world_inertia(model, R)
+    Ip_omega = B.matmul(Ic, omega) + m * B.cross(r, B.cross(omega, r))
+    force = wrench[0:3] - m * B.cross(omega, B.cross(omega, r))
+    moment = wrench[3:6] - B.cross(omega, Ip_omega)
+    Ic_inv = B.matmul(B.matmul(R, model.inertia_inverse_body_per_kg_m2), R.T)
+    omega_dot = B.matmul(Ic_inv, moment - B.cross(r, force))
+    return force / m + B.cross(r, omega_dot), omega_dot
+
+
+def state_derivative(model: StationModel, x, controls, wind):
+    """ẋ = [v_p; E⁻¹ω; a_p; ω̇] (SI) for controls [u; l_c (6, m)] and wind [V (m/s), α (rad)]."""
+    x, controls, wind = _lift(_vector("x", x, STATE_SIZE),
+                              _vector("controls", controls, CONTROL_SIZE),
+                              _vector("wind", wind, WIND_SIZE))
+    motion = motion_from_state(x)
+    loads = body_loads(model, motion, controls, wind)
+    a_p, omega_dot = accelerations(model, motion, loads.total)
+    return B.vertcat(x[6:9], rpy_rates_rad_s(x[3:6], x[9:12]), a_p, omega_dot)
+
+
+# --- energy bookkeeping -----------------------------------------------------------------------
+
+
+def energies(model: StationModel, x, controls) -> Energies:
+    """Kinetic ½ m|v_c|² + ½ ωᵀ I_c ω, gravity m g z_c and Σ leg_potential_J (J)."""
+    x, controls = _lift(_vector("x", x, STATE_SIZE), _vector("controls", controls, CONTROL_SIZE))
+    motion = motion_from_state(x)
+    m = model.mass.mass_kg
+    r = mass_centre_arm_m(model, motion.R)
+    v_c = _point_velocity(motion, r)
+    omega = motion.omega_rad_s
+    kinetic = 0.5 * m * B.dot(v_c, v_c) + 0.5 * B.dot(omega, B.matmul(
+        _world_inertia(model, motion.R), omega))
+    gravity = m * GRAVITY_M_S2 * (motion.p_m[2] + r[2])
+    L = leg_lengths_m(model.geometry, motion.p_m, motion.R)
+    potential = sum(leg_potential_J(leg, L[i], controls[1 + i]) for i, leg in enumerate(model.legs))
+    return Energies(kinetic, gravity, potential)
+
+
+def powers(model: StationModel, x, controls, wind, preload_rates_m_s=0.0) -> Powers:
+    """Power flows (W) at state x: aerodynamic F·v_ac, PTO, electrical, friction (legs module)
+    and the preload actuator's Σ k_i (L_i − L_free,i + l_c,i) l̇_c,i for preload rates l̇_c (m/s)."""
+    rates_lc = controls_vector(0.0, preload_rates_m_s)[1:]
+    x, controls, wind, rates_lc = _lift(_vector("x", x, STATE_SIZE),
+                                        _vector("controls", controls, CONTROL_SIZE),
+                                        _vector("wind", wind, WIND_SIZE), rates_lc)
+    motion = motion_from_state(x)
+    aero = aerodynamic_load(model, motion, controls[0], wind)
+    legs = _leg_state(model, motion, controls[1:7])
+    pto = electrical = friction = preload = 0.0
+    for i, leg in enumerate(model.legs):
+        rate = legs.rates_m_s[i]
+        pto = pto + pto_power_W(leg, rate)
+        electrical = electrical + electrical_power_W(leg, rate)
+        friction = friction + friction_power_W(leg, rate)
+        stretch = legs.lengths_m[i] - leg.free_length_m + controls[1 + i]
+        preload = preload + leg.stiffness_N_m * stretch * rates_lc[i]
+    return Powers(B.dot(aero.force_N, aero.centre_velocity_m_s), pto, electrical, friction,
+                  preload)

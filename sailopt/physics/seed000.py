@@ -1,0 +1,529 @@
+"""Seed 000's working-body model (Sholanov et al. 2020, IJRER, §3.1 eqs. 2–11 and Fig. 4), as
+printed and in a consistent form.
+
+Frame (the project's, :mod:`sailopt.physics.rotations`): in the wind plane Q, y is downwind, z up,
+φ = X13 the tilt of the mast top toward +y (a rotation about −X1, X1 the normal of Q).  R_Y, R_Z,
+M_R are the loads the working body (WB) puts on the platform at O1 (the platform pushes back with
+−R, −M_R), which is how they enter eq. 2 (``D q S_P − F`` with ``F ∋ R``).  q S_P = ½ ρ S_P v_W² (N).
+
+What the printed equations do, and what the consistent form changes:
+
+* eq. 4, D: rows 1–2 are ``[c_A sin φ + c_W cos φ, c_A cos φ + c_W sin φ]``.  For a horizontal wind
+  the drag (along y, c_W) and the lift (normal to the wind, along z, c_A) do not turn with the mast,
+  so their fixed-frame components are (c_W, c_A) for every φ.  A φ-dependence belongs to body-axis
+  components (mast-normal y', mast-axial z'): ``[c_W cos φ − c_A sin φ, c_W sin φ + c_A cos φ]``, a
+  rotation.  The printed pair has "+" in both rows, so it is no rotation (|D|² = c_A² + c_W² +
+  2 c_A c_W sin 2φ): row 2 equals the body-axis z' component, row 1 is the fixed-frame y component
+  of a force with body-fixed coefficients.  :func:`consistent_D` gives both proper forms.
+* eq. 5 vs eq. 6: eq. 5's ``R_Z − G`` inserted into eq. 2 adds the weight *upward*; eq. 6 and eq. 9
+  (said to follow from 2–5) subtract it, as physics does.  Inserting eq. 9 into the printed eq. 2
+  leaves z̈ = 2g.  :func:`seed000_state_derivative` keeps eq. 5 literally.
+* eq. 5/6 moment row: the moment about S of the platform's force −R at O1 is
+  ``+L_s (R_Y cos φ − R_Z sin φ)`` in the φ sense; eq. 5 has ``−L_s (R_Y cos φ + R_Z sin φ)``.
+  With the drag acting above S (a lever > 0) the printed sign makes the drag moment and the base
+  force's moment cancel; physically they add up to the mast-base moment (drag × height above O1).
+* eq. 6's M_R line ends in "· 1/2" and writes J_SX·X23 (a rate) for J_SX·Ẋ23; eq. 9 at φ = 0 has
+  neither.  Both read as typos: default without the ½ and with the acceleration, the ½ on request.
+* eq. 11 is the tangent of eq. 6 at the operating point M (φ = 0) with the bracket evaluated at the
+  current φ, as printed; its row-3 increment is ∂G3/∂φ with R_Y, R_Z held fixed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields, replace
+
+import casadi as ca
+import numpy as np
+
+from sailopt import backend as bk
+from sailopt.physics.sail import sail_area_seed_m2
+
+GRAVITY_M_S2 = 9.80665
+"""Standard gravity (m/s²), ISO 80000-3."""
+
+FIG4_POWER_W = 1000.0
+FIG4_WIND_SPEED_M_S = 3.0
+FIG4_MAST_LENGTH_M = 10.0
+FIG4_MASS_KG = 120.0
+"""Seed 000 Fig. 4 case: 1 kW, 3 m/s, mast 10 m, working body 120 kg (§3.1)."""
+SEED_EFFICIENCY = 0.5
+"""η of the seeds' sizing (seed 000 §3.1, eq. 1)."""
+FIG4_SAIL_AREA_M2 = sail_area_seed_m2(FIG4_POWER_W, SEED_EFFICIENCY, 1.225, FIG4_WIND_SPEED_M_S)
+"""S_P = 2N/(ηρv³) = 120.9 m² for the Fig. 4 case (seed 000 eq. 1, ρ = 1.225 kg/m³)."""
+CLAIMED_SWING_POWER_W = 1290.0
+CLAIMED_OMEGA_RAD_S = 0.3
+"""Seed 000 §3.1: "swinging transmits approximate power of 1290 W" at ω = 0.3 s⁻¹."""
+
+LEVER_FIELDS = ("lever_OrOc_m", "lever_OrOs_m", "c_A", "c_W", "L_s_m")
+MODELS = ("printed", "printed_tangent", "consistent")
+AXES = ("world", "body")
+
+
+def rod_and_tip_mass_properties(mass_kg, mast_length_m, tip_mass_fraction=0.0):
+    """(O1S in m, J_SX in kg·m²) of a WB made of a point mass ``tip_mass_fraction``·m at the mast
+    top and the rest spread uniformly along the mast from O1 (a slender rod).
+
+    Derivation: O1S = f L + (1 − f) L/2; J_S = f m (L − O1S)² + (1 − f) m [L²/12 + (L/2 − O1S)²]
+    (parallel axes).  f = 0 gives L/2 and mL²/12; f = 1 gives L and 0.  The seeds give neither."""
+    _check_positive("mass_kg", mass_kg)
+    _check_positive("mast_length_m", mast_length_m)
+    if not bk.is_symbolic(tip_mass_fraction):
+        f = _finite("tip_mass_fraction", tip_mass_fraction)
+        if not 0.0 <= f <= 1.0:
+            raise ValueError(f"tip_mass_fraction must lie in [0, 1], got {tip_mass_fraction!r}")
+    f = tip_mass_fraction
+    L = mast_length_m
+    ls = L * (1.0 + f) / 2.0
+    j = f * mass_kg * (L - ls) ** 2 + (1.0 - f) * mass_kg * (L**2 / 12.0 + (L / 2.0 - ls) ** 2)
+    return ls, j
+
+
+_DEFAULT_LS_M, _DEFAULT_J_KG_M2 = rod_and_tip_mass_properties(FIG4_MASS_KG, FIG4_MAST_LENGTH_M)
+
+
+@dataclass(frozen=True)
+class SeedWorkingBody:
+    """The data seed 000 eqs. 2–11 and seed 001 eqs. 3–9 need; defaults are the Fig. 4 case.
+
+    mass_kg: m = M, 120 kg (given, seed 000 §3.1).
+    J_SX_kg_m2: moment of inertia about the axis through S normal to Q. NOT GIVEN; default
+        m L²/12 = 1000 kg·m², the 120 kg spread uniformly along the 10 m mast
+        (:func:`rod_and_tip_mass_properties` with no tip mass).
+    L_s_m: O1S, height of the mass centre S above the platform centre O1. NOT GIVEN; default
+        L/2 = 5 m (same uniform-mast estimate).
+    lever_OrOc_m: O_rO_c, lever arm of the lift c_A in D's moment row (eq. 4). NOT GIVEN; default 0
+        (lift through the torus axis by symmetry).  Positive = moment in the +φ sense at φ = 0; in
+        the consistent form the lift acts a distance O_rO_c upwind of the mast axis.
+    lever_OrOs_m: O_rO_s, lever arm of the drag c_W in D's moment row. NOT GIVEN; default 5 m (the
+        drag at the sail centre on the mast top, 10 m − O1S above S).  In the consistent form the
+        centre of pressure lies O_rO_s above S along the mast.
+    c_A, c_W: lift and drag coefficients on S_P. NOT GIVEN for the sail; c_W = 1.24 is the CFD
+        torus drag of seed 000 §2.1 (another configuration), c_A = 1.5 only honours "lift is
+        higher than drag" (§2.2).
+    sail_area_m2: S_P, default 2N/(ηρv³) = 120.9 m² (eq. 1, 1 kW, η = 0.5, 3 m/s); the papers do
+        not say whether it is frontal or planform area.
+    air_density_kg_m3: ρ, 1.225 (not stated; ISA sea level).
+    gravity_m_s2: g, 9.80665.
+    mast_length_m: 10 m (given); only the default estimates use it.
+    """
+
+    mass_kg: float = FIG4_MASS_KG
+    J_SX_kg_m2: float = _DEFAULT_J_KG_M2
+    L_s_m: float = _DEFAULT_LS_M
+    lever_OrOc_m: float = 0.0
+    lever_OrOs_m: float = FIG4_MAST_LENGTH_M - _DEFAULT_LS_M
+    c_A: float = 1.5
+    c_W: float = 1.24
+    sail_area_m2: float = FIG4_SAIL_AREA_M2
+    air_density_kg_m3: float = 1.225
+    gravity_m_s2: float = GRAVITY_M_S2
+    mast_length_m: float = FIG4_MAST_LENGTH_M
+
+    def __post_init__(self):
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, int | float | np.floating):
+                raise ValueError(f"{f.name} must be a real number, got {value!r}")
+            if not math.isfinite(value):
+                raise ValueError(f"{f.name} must be finite, got {value!r}")
+            object.__setattr__(self, f.name, float(value))
+        for name in ("mass_kg", "J_SX_kg_m2", "sail_area_m2", "air_density_kg_m3",
+                     "gravity_m_s2", "mast_length_m"):
+            if getattr(self, name) <= 0.0:
+                raise ValueError(f"{name} must be > 0, got {getattr(self, name)!r}")
+        for name in ("L_s_m", "c_W"):
+            if getattr(self, name) < 0.0:
+                raise ValueError(f"{name} must be >= 0, got {getattr(self, name)!r}")
+
+    @property
+    def weight_N(self) -> float:
+        """G = m g (N), counted positive; gravity points to −z."""
+        return self.mass_kg * self.gravity_m_s2
+
+
+# --- validation helpers (skipped for CasADi symbols) ------------------------------------------
+
+
+def _finite(name, value) -> float:
+    arr = np.asarray(value.full() if isinstance(value, ca.DM) else value, dtype=float)
+    if arr.size != 1 or not np.isfinite(arr).all():
+        raise ValueError(f"{name} must be a finite scalar, got {value!r}")
+    return float(arr.ravel()[0])
+
+
+def _check_positive(name, value) -> None:
+    if not bk.is_symbolic(value) and _finite(name, value) <= 0.0:
+        raise ValueError(f"{name} must be > 0, got {value!r}")
+
+
+def _check_body(body) -> None:
+    if not isinstance(body, SeedWorkingBody):
+        raise ValueError(f"body must be a SeedWorkingBody, got {body!r}")
+
+
+def _check_choice(name, value, allowed) -> None:
+    if value not in allowed:
+        raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
+
+
+def _entries(name, vec, n):
+    """The n entries of a vector (list/tuple/numpy/DM or CasADi column) as a list of scalars."""
+    if bk.is_symbolic(vec):
+        if vec.numel() != n:
+            raise ValueError(f"{name} must have {n} entries, got shape {vec.shape}")
+        return [vec[i] for i in range(n)]
+    if isinstance(vec, list | tuple) and any(bk.is_symbolic(v) for v in vec):
+        if len(vec) != n:
+            raise ValueError(f"{name} must have {n} entries, got {len(vec)}")
+        return list(vec)
+    arr = np.asarray(vec.full() if isinstance(vec, ca.DM) else vec, dtype=float).ravel()
+    if arr.shape != (n,) or not np.isfinite(arr).all():
+        raise ValueError(f"{name} must be a finite vector of {n} entries, got {vec!r}")
+    return [float(a) for a in arr]
+
+
+def _scalar_angle(name, value):
+    if not bk.is_symbolic(value):
+        _finite(name, value)
+    return value
+
+
+def dynamic_force_N(body: SeedWorkingBody, v_W_m_s):
+    """q S_P = ½ ρ S_P v_W² (N), the factor of D in seed 000 eq. 2 (v_W: mean wind, m/s)."""
+    _check_body(body)
+    if not bk.is_symbolic(v_W_m_s):
+        _finite("v_W_m_s", v_W_m_s)
+    return 0.5 * body.air_density_kg_m3 * body.sail_area_m2 * v_W_m_s**2
+
+
+# --- eq. 4 and its consistent counterpart ------------------------------------------------------
+
+
+def _printed_rows(phi, c_A, c_W, lever_c, lever_s):
+    s, c = bk.sin(phi), bk.cos(phi)
+    return c_A * s + c_W * c, c_A * c + c_W * s, c_A * lever_c + c_W * lever_s
+
+
+def _consistent_moment_row(phi, c_A, c_W, lever_c, lever_s):
+    # centre of pressure at body-fixed (y', z') = (−O_rO_c, O_rO_s) from S; M_φ = r_z f_y − r_y f_z
+    s, c = bk.sin(phi), bk.cos(phi)
+    return c_W * (lever_s * c + lever_c * s) + c_A * (lever_c * c - lever_s * s)
+
+
+def _consistent_rows(phi, c_A, c_W, lever_c, lever_s, axes):
+    m3 = _consistent_moment_row(phi, c_A, c_W, lever_c, lever_s)
+    if axes == "world":
+        return c_W, c_A, m3
+    s, c = bk.sin(phi), bk.cos(phi)
+    return c_W * c - c_A * s, c_W * s + c_A * c, m3
+
+
+def seed000_D(phi_rad, c_A, c_W, lever_OrOc_m, lever_OrOs_m):
+    """Seed 000 eq. 4 as printed: D = [c_A sin φ + c_W cos φ; c_A cos φ + c_W sin φ;
+    c_A·O_rO_c + c_W·O_rO_s] (rows 1–2 dimensionless, row 3 in m); scalar φ (rad)."""
+    phi = _scalar_angle("phi_rad", phi_rad)
+    return bk.vertcat(*_printed_rows(phi, c_A, c_W, lever_OrOc_m, lever_OrOs_m))
+
+
+def consistent_D(phi_rad, c_A, c_W, lever_OrOc_m, lever_OrOs_m, axes="body"):
+    """Consistent counterpart of seed 000 eq. 4 (rows 1–2 dimensionless, row 3 in m), scalar φ.
+
+    Frame: y downwind, z up, φ the mast tilt toward +y; drag c_W along y, lift c_A along z (normal
+    to the horizontal wind) — world components (c_W, c_A) for every φ (``axes="world"``).  Body axes
+    y' = (cos φ, −sin φ), z' = (sin φ, cos φ) (the mast) give ``axes="body"``:
+    [c_W cos φ − c_A sin φ; c_W sin φ + c_A cos φ], the printed D with a minus on c_A sin φ in
+    row 1.  Row 3 (either axes): moment in the φ sense about S, per unit q S_P, of the force at the
+    body-fixed centre of pressure (y', z') = (−O_rO_c, O_rO_s):
+    c_W (O_rO_s cos φ + O_rO_c sin φ) + c_A (O_rO_c cos φ − O_rO_s sin φ); at φ = 0 it equals
+    the printed row 3."""
+    _check_choice("axes", axes, AXES)
+    phi = _scalar_angle("phi_rad", phi_rad)
+    return bk.vertcat(*_consistent_rows(phi, c_A, c_W, lever_OrOc_m, lever_OrOs_m, axes))
+
+
+# --- eq. 5 and eq. 2 ----------------------------------------------------------------------------
+
+
+def seed000_F(phi_rad, R_Y_N, R_Z_N, M_R_Nm, G_N, L_s_m):
+    """Seed 000 eq. 5 as printed: F = [R_Y; R_Z − G; O1S (R_Y cos φ + R_Z sin φ) + M_R]
+    (N, N, N·m).  Note: inserted in eq. 2, R_Z − G adds the weight upward (see module note)."""
+    phi = _scalar_angle("phi_rad", phi_rad)
+    return bk.vertcat(R_Y_N, R_Z_N - G_N,
+                      L_s_m * (R_Y_N * bk.cos(phi) + R_Z_N * bk.sin(phi)) + M_R_Nm)
+
+
+def consistent_F(phi_rad, R_Y_N, R_Z_N, M_R_Nm, G_N, L_s_m):
+    """Consistent counterpart of eq. 5 with world-axis R and φ-sense M_R (N, N, N·m):
+    [R_Y; R_Z + G; −O1S (R_Y cos φ − R_Z sin φ) + M_R].  Row 3 derivation: the platform pushes −R
+    at O1, r = S→O1 = −O1S (sin φ, cos φ), M_φ = r_z f_y − r_y f_z = O1S (R_Y cos φ − R_Z sin φ)."""
+    phi = _scalar_angle("phi_rad", phi_rad)
+    return bk.vertcat(R_Y_N, R_Z_N + G_N,
+                      -L_s_m * (R_Y_N * bk.cos(phi) - R_Z_N * bk.sin(phi)) + M_R_Nm)
+
+
+def _check_stroke(stroke) -> None:
+    if isinstance(stroke, bool) or stroke not in (1, -1):
+        raise ValueError(f"stroke must be +1 (forward) or -1 (return), got {stroke!r}")
+
+
+def seed000_state_derivative(X, R, body: SeedWorkingBody, v_W_m_s, stroke=+1):
+    """Seed 000 eq. 2 as printed: Ẋ1 = X2, Ẋ2 = stroke · M⁻¹ [D(X1) q S_P − F(X1)], with M⁻¹ of
+    eq. 3, D of eq. 4, F of eq. 5.  X = (y_S, z_S, φ, ẏ_S, ż_S, ω) (m, m, rad, m/s, m/s, rad/s),
+    R = (R_Y, R_Z, M_R) (N, N, N·m).  ``stroke=-1``: the return stroke, "the right side is
+    multiplied by (−1)" (§3.1).  Returns Ẋ (m/s, m/s, rad/s, m/s², m/s², rad/s²)."""
+    _check_body(body)
+    _check_stroke(stroke)
+    x = _entries("X", X, 6)
+    r = _entries("R", R, 3)
+    q_s = dynamic_force_N(body, v_W_m_s)
+    phi = x[2]
+    d = _printed_rows(phi, body.c_A, body.c_W, body.lever_OrOc_m, body.lever_OrOs_m)
+    f = (r[0], r[1] - body.weight_N,
+         body.L_s_m * (r[0] * bk.cos(phi) + r[1] * bk.sin(phi)) + r[2])
+    inv = (1.0 / body.mass_kg, 1.0 / body.mass_kg, 1.0 / body.J_SX_kg_m2)
+    acc = [stroke * inv[k] * (d[k] * q_s - f[k]) for k in range(3)]
+    return bk.vertcat(x[3], x[4], x[5], *acc)
+
+
+def consistent_state_derivative(X, R, body: SeedWorkingBody, v_W_m_s):
+    """Consistent eq. 2: Ẋ2 = M⁻¹ [D_world q S_P − F_consistent], R in world axes, M_R in the φ
+    sense (see :func:`consistent_D`, :func:`consistent_F`).  No stroke flag: the physics does not
+    change sign on the return stroke, the loads do.  Units as :func:`seed000_state_derivative`."""
+    _check_body(body)
+    x = _entries("X", X, 6)
+    r = _entries("R", R, 3)
+    q_s = dynamic_force_N(body, v_W_m_s)
+    phi = x[2]
+    d = _consistent_rows(phi, body.c_A, body.c_W, body.lever_OrOc_m, body.lever_OrOs_m, "world")
+    f = (r[0], r[1] + body.weight_N,
+         -body.L_s_m * (r[0] * bk.cos(phi) - r[1] * bk.sin(phi)) + r[2])
+    inv = (1.0 / body.mass_kg, 1.0 / body.mass_kg, 1.0 / body.J_SX_kg_m2)
+    return bk.vertcat(x[3], x[4], x[5], *[inv[k] * (d[k] * q_s - f[k]) for k in range(3)])
+
+
+# --- eqs. 6, 8–11: reactions --------------------------------------------------------------------
+
+
+def _printed_reactions(phi, acc, body, q_s, half_as_printed):
+    d1, d2, d3 = _printed_rows(phi, body.c_A, body.c_W, body.lever_OrOc_m, body.lever_OrOs_m)
+    r_y = -body.mass_kg * acc[0] + d1 * q_s
+    r_z = -body.mass_kg * acc[1] + d2 * q_s - body.weight_N
+    base = body.L_s_m * (r_y * bk.cos(phi) + r_z * bk.sin(phi))
+    m_r = -body.J_SX_kg_m2 * acc[2] + d3 * q_s - (0.5 if half_as_printed else 1.0) * base
+    return r_y, r_z, m_r
+
+
+def _consistent_reactions(phi, acc, body, q_s, axes):
+    r_y = body.c_W * q_s - body.mass_kg * acc[0]
+    r_z = body.c_A * q_s - body.weight_N - body.mass_kg * acc[1]
+    s, c = bk.sin(phi), bk.cos(phi)
+    r_y_body, r_z_body = r_y * c - r_z * s, r_y * s + r_z * c
+    m3 = _consistent_moment_row(phi, body.c_A, body.c_W, body.lever_OrOc_m, body.lever_OrOs_m)
+    m_r = m3 * q_s - body.J_SX_kg_m2 * acc[2] + body.L_s_m * r_y_body
+    if axes == "body":
+        return r_y_body, r_z_body, m_r
+    return r_y, r_z, m_r
+
+
+def _operating_point(acc, body, q_s):
+    r_y0 = -body.mass_kg * acc[0] + body.c_W * q_s
+    r_z0 = -body.mass_kg * acc[1] + body.c_A * q_s - body.weight_N
+    m_r0 = (-body.J_SX_kg_m2 * acc[2]
+            + (body.c_A * body.lever_OrOc_m + body.c_W * body.lever_OrOs_m) * q_s
+            - body.L_s_m * r_y0)
+    return r_y0, r_z0, m_r0
+
+
+def _tangent_reactions(phi, acc, body, q_s):
+    r_y0, r_z0, m_r0 = _operating_point(acc, body, q_s)
+    s, c = bk.sin(phi), bk.cos(phi)
+    dphi = phi  # ΔX13 from the operating point M, φ = 0 (eq. 9)
+    r_y = r_y0 + (body.c_A * c - body.c_W * s) * dphi * q_s
+    r_z = r_z0 + (body.c_W * c - body.c_A * s) * dphi * q_s
+    m_r = m_r0 + body.L_s_m * (r_y * s - r_z * c) * dphi
+    return r_y, r_z, m_r
+
+
+def seed000_reactions(X1, X2dot, body: SeedWorkingBody, v_W_m_s, half_as_printed=False):
+    """Seed 000 eq. 6: (R_Y, R_Z, M_R) in (N, N, N·m) from X1 = (y_S, z_S, φ) and the
+    accelerations X2dot = (ÿ_S, z̈_S, φ̈):
+    R_Y = −m ÿ + D1 q S_P;  R_Z = −m z̈ + D2 q S_P − G;
+    M_R = −J_SX φ̈ + D3 q S_P − O1S (R_Y cos φ + R_Z sin φ)·k,
+    k = 1 (default: the "· 1/2" of the printed line is read as a typo, eq. 9 has no ½) or
+    k = ½ with ``half_as_printed=True``.  The printed line's J_SX·X23 is read as J_SX·Ẋ23."""
+    _check_body(body)
+    phi = _entries("X1", X1, 3)[2]
+    acc = _entries("X2dot", X2dot, 3)
+    return _printed_reactions(phi, acc, body, dynamic_force_N(body, v_W_m_s), half_as_printed)
+
+
+def consistent_reactions(X1, X2dot, body: SeedWorkingBody, v_W_m_s, axes="world"):
+    """Consistent counterpart of eq. 6 (N, N, N·m): loads of the WB on the platform at O1.
+
+    World axes (y downwind, z up): R_Y = c_W q S_P − m ÿ, R_Z = c_A q S_P − G − m z̈;
+    ``axes="body"`` returns the mast-frame components R_Y' = R_Y cos φ − R_Z sin φ,
+    R_Z' = R_Y sin φ + R_Z cos φ instead.  M_R (φ sense, about −X1) from J φ̈ = M_aero +
+    O1S·R_Y' − M_R: M_R = D3_consistent(φ) q S_P − J_SX φ̈ + O1S·R_Y'."""
+    _check_body(body)
+    _check_choice("axes", axes, AXES)
+    phi = _entries("X1", X1, 3)[2]
+    acc = _entries("X2dot", X2dot, 3)
+    return _consistent_reactions(phi, acc, body, dynamic_force_N(body, v_W_m_s), axes)
+
+
+def seed000_operating_point(body: SeedWorkingBody, v_W_m_s, X2dot=(0.0, 0.0, 0.0)):
+    """Seed 000 eq. 9, reactions at the operating point M (φ = 0) in (N, N, N·m):
+    R_Y0 = −m ÿ + c_W q S_P;  R_Z0 = −m z̈ + c_A q S_P − G;
+    M_R0 = −J_SX φ̈ + (c_A O_rO_c + c_W O_rO_s) q S_P − O1S·R_Y0."""
+    _check_body(body)
+    acc = _entries("X2dot", X2dot, 3)
+    return _operating_point(acc, body, dynamic_force_N(body, v_W_m_s))
+
+
+def seed000_reactions_tangent(phi_rad, body: SeedWorkingBody, v_W_m_s, X2dot=(0.0, 0.0, 0.0)):
+    """Seed 000 eqs. 10–11 exactly as printed (N, N, N·m), ΔX13 = φ from M (φ = 0):
+    R_Y = R_Y0 + [c_A cos φ − c_W sin φ] Δφ q S_P;  R_Z = R_Z0 + [c_W cos φ − c_A sin φ] Δφ q S_P;
+    M_R = M_R0 + O1S [R_Y sin φ − R_Z cos φ] Δφ, the R_Y, R_Z of row 3 taken from rows 1–2.
+    The brackets are ∂D1/∂φ, ∂D2/∂φ of the printed D (its sign carries through), evaluated at the
+    current φ rather than at M; row 3 is ∂G3/∂φ with R_Y, R_Z held fixed (no chain term)."""
+    _check_body(body)
+    phi = _scalar_angle("phi_rad", phi_rad)
+    acc = _entries("X2dot", X2dot, 3)
+    return _tangent_reactions(phi, acc, body, dynamic_force_N(body, v_W_m_s))
+
+
+def seed000_reaction_jacobian(body: SeedWorkingBody, v_W_m_s, at, X2dot=(0.0, 0.0, 0.0),
+                              model="printed", half_as_printed=False):
+    """Seed 000 eq. 8: the 3×6 Jacobian ∂(G1, G2, G3)/∂(X1, X2) of eq. 6 at X = ``at``, by CasADi
+    (``ca.jacobian``), accelerations ``X2dot`` held fixed.  Units: columns y, z: N/m (N·m/m);
+    φ: N/rad, N·m/rad; rates: per (m/s), per (rad/s).  Only the φ column is non-zero (G does not
+    depend on y_S, z_S or the rates), which is why eq. 11 keeps ΔX13 alone.
+    ``model="consistent"`` differentiates :func:`consistent_reactions` (world axes) instead."""
+    _check_body(body)
+    _check_choice("model", model, ("printed", "consistent"))
+    at_values = _entries("at", at, 6)
+    x = ca.SX.sym("X", 6)
+    if model == "printed":
+        g = seed000_reactions(x[0:3], X2dot, body, v_W_m_s, half_as_printed)
+    else:
+        g = consistent_reactions(x[0:3], X2dot, body, v_W_m_s)
+    jac = ca.Function("reaction_jacobian", [x], [ca.jacobian(ca.vertcat(*g), x)])
+    return np.asarray(jac(np.asarray(at_values)).full(), dtype=float)
+
+
+# --- Fig. 4 -------------------------------------------------------------------------------------
+
+
+def seed000_fig4_grid():
+    """(alphas_rad, phis_rad) of seed 000 Fig. 4: α = kπ/18, k = 1…10 and φ = iπ/180, i = 1…10
+    (the text also says "through π/18" for φ, contradicting iπ/180)."""
+    k = np.arange(1, 11, dtype=float)
+    return k * math.pi / 18.0, k * math.pi / 180.0
+
+
+def _grid_axis(name, values):
+    arr = np.asarray(values, dtype=float).ravel()
+    if arr.size == 0 or not np.isfinite(arr).all():
+        raise ValueError(f"{name} must be a non-empty finite 1-D array of angles in rad, "
+                         f"got {values!r}")
+    return arr
+
+
+def seed000_fig4_maps(body: SeedWorkingBody, v_W_m_s, alphas_rad, phis_rad, model="printed",
+                      accelerations="quasi_static"):
+    """Seed 000 Fig. 4 maps: dict of 2-D arrays, shape (n_phi, n_alpha), row i ↔ phis_rad[i].
+
+    Keys: ``R_Y_on_Y01_N``, ``R_Y_on_X01_N`` (a, b), ``R_Z_on_Z01_N`` (c), ``M_R_on_X01_Nm``,
+    ``M_R_on_Y01_Nm`` (d, e), plus the in-plane scalars ``R_Y_N``, ``R_Z_N``, ``M_R_Nm`` and the
+    grids ``alpha_rad``, ``phi_rad``.  Projections: Q contains Z and the downwind direction
+    d = (−sin α, cos α, 0) (α about +Z from Y0); R_Y acts along d, R_Z along Z01; the couple acts
+    along ±n, n = (cos α, sin α, 0) the normal of Q: +n for the printed models (the seeds' axis
+    SX1, φ1 a right-hand rotation about it), −n for the consistent one (φ > 0 tilts downwind, a
+    rotation about −n, rotations.tilt_rotation).  ``model``: "printed" (eq. 6), "printed_tangent"
+    (eqs. 9–11, the paper's Mathcad algorithm), "consistent" (:func:`consistent_reactions`, world
+    axes).  ``accelerations="quasi_static"`` sets Ẋ2 = 0: the paper does not give them."""
+    _check_body(body)
+    _check_choice("model", model, MODELS)
+    _check_choice("accelerations", accelerations, ("quasi_static",))
+    alphas = _grid_axis("alphas_rad", alphas_rad)
+    phis = _grid_axis("phis_rad", phis_rad)
+    phi, alpha = np.meshgrid(phis, alphas, indexing="ij")
+    q_s = dynamic_force_N(body, v_W_m_s)
+    acc = (0.0, 0.0, 0.0)
+    if model == "printed":
+        r_y, r_z, m_r = _printed_reactions(phi, acc, body, q_s, False)
+    elif model == "printed_tangent":
+        r_y, r_z, m_r = _tangent_reactions(phi, acc, body, q_s)
+    else:
+        r_y, r_z, m_r = _consistent_reactions(phi, acc, body, q_s, "world")
+    r_y, r_z, m_r = (np.broadcast_to(np.asarray(v, dtype=float), phi.shape).copy()
+                     for v in (r_y, r_z, m_r))
+    axis_sign = -1.0 if model == "consistent" else 1.0
+    return {
+        "alpha_rad": alpha, "phi_rad": phi,
+        "R_Y_N": r_y, "R_Z_N": r_z, "M_R_Nm": m_r,
+        "R_Y_on_Y01_N": r_y * np.cos(alpha),
+        "R_Y_on_X01_N": -r_y * np.sin(alpha),
+        "R_Z_on_Z01_N": r_z,
+        "M_R_on_X01_Nm": axis_sign * m_r * np.cos(alpha),
+        "M_R_on_Y01_Nm": axis_sign * m_r * np.sin(alpha),
+    }
+
+
+# --- the 1290 W claim ---------------------------------------------------------------------------
+
+
+def seed000_swing_power_W(M_R_Nm, omega_rad_s=CLAIMED_OMEGA_RAD_S):
+    """Seed 000 §3.1's "power transmitted by swinging", P = M_R·ω (W), M_R in N·m, ω in rad/s.
+
+    This is the product of a moment and the *peak* angular speed (0.3 s⁻¹ in the paper), an
+    instantaneous peak value, NOT a cycle-average power: a swing whose moment and speed are in
+    phase over a cycle averages far less (and a constant moment on an oscillation averages zero)."""
+    if not bk.is_symbolic(omega_rad_s):
+        _finite("omega_rad_s", omega_rad_s)
+    if not bk.is_symbolic(M_R_Nm):
+        _finite("M_R_Nm", M_R_Nm)
+    return M_R_Nm * omega_rad_s
+
+
+def _moment_at(body, v_W_m_s, phi_rad, model):
+    q_s = dynamic_force_N(body, v_W_m_s)
+    acc = (0.0, 0.0, 0.0)
+    if model == "printed":
+        return _printed_reactions(phi_rad, acc, body, q_s, False)[2]
+    if model == "printed_tangent":
+        return _tangent_reactions(phi_rad, acc, body, q_s)[2]
+    return _consistent_reactions(phi_rad, acc, body, q_s, "world")[2]
+
+
+def lever_needed_for_claim(body: SeedWorkingBody, v_W_m_s=FIG4_WIND_SPEED_M_S,
+                           claimed_power_W=CLAIMED_SWING_POWER_W,
+                           omega_rad_s=CLAIMED_OMEGA_RAD_S, field="lever_OrOs_m",
+                           model="printed", phi_rad=0.0) -> float:
+    """Value of ``field`` (one of :data:`LEVER_FIELDS`, in its own unit) for which the quasi-static
+    M_R at ``phi_rad`` times ω equals ``claimed_power_W`` (default 1290 W at 0.3 rad/s, seed 000
+    §3.1), all other fields of ``body`` kept.  The paper does not give c_A, c_W or the levers,
+    so this shows what its claim requires.  M_R is affine in each of these fields (eq. 6, eq. 11
+    and the consistent form), so two evaluations solve it exactly; the result is re-checked."""
+    _check_body(body)
+    _check_choice("field", field, LEVER_FIELDS)
+    _check_choice("model", model, MODELS)
+    _check_positive("omega_rad_s", omega_rad_s)
+    phi = _finite("phi_rad", phi_rad)
+    target_Nm = _finite("claimed_power_W", claimed_power_W) / float(omega_rad_s)
+    m0 = float(_moment_at(replace(body, **{field: 0.0}), v_W_m_s, phi, model))
+    m1 = float(_moment_at(replace(body, **{field: 1.0}), v_W_m_s, phi, model))
+    slope = m1 - m0
+    if abs(slope) <= 1e-12 * max(abs(m0), abs(target_Nm), 1.0):
+        raise ValueError(f"M_R does not depend on field={field!r} for this body (e.g. its "
+                         "coefficient is 0); choose another field")
+    value = (target_Nm - m0) / slope
+    try:
+        solved = replace(body, **{field: value})
+    except ValueError as exc:
+        raise ValueError(f"the claim needs {field}={value!r}, which is not allowed: {exc}") from exc
+    residual = float(_moment_at(solved, v_W_m_s, phi, model)) - target_Nm
+    if abs(residual) > 1e-9 * max(abs(target_Nm), 1.0):
+        raise ValueError(f"M_R is not affine in {field!r} here (residual {residual!r} N·m)")
+    return float(value)

@@ -1,0 +1,181 @@
+"""report.md and a self-contained report.html (figures embedded as base64) from a result.
+
+Order of content: status and what failed; constraints with the binding ones first; the physics
+audit with flagged lines marked; the design; the figures. ``sailopt report DIR`` regenerates both
+from the files of a result directory."""
+
+from __future__ import annotations
+
+import base64
+import csv
+import html
+import json
+from pathlib import Path
+
+from ..studies.results import atomic_write_text
+
+FIGURE_CAPTIONS = {
+    "fig_leg_forces.png": "Leg forces against wind direction, envelope over the tilts (quasi-static)",
+    "fig_leg_lengths.png": "Leg lengths against wind direction with the stroke limits",
+    "fig_station_3d.png": "The station at home and at the extreme tilt",
+}
+
+
+def _fmt(x) -> str:
+    if x is None:
+        return "–"
+    if isinstance(x, float):
+        return f"{x:.4g}"
+    if isinstance(x, list):
+        return ", ".join(_fmt(v) for v in x)
+    return str(x)
+
+
+def _relative_margin(c: dict) -> float:
+    m = c.get("margin")
+    if m is None:
+        return float("inf")
+    lim = c["upper"] if c["upper"] is not None else c["lower"]
+    return m / max(abs(lim), 1e-12) if lim is not None else float("inf")
+
+
+def _sections(result: dict) -> list[tuple[str, list[str], list[list[str]]]]:
+    """(title, header, rows) of every table in the report."""
+    cons = sorted(result.get("constraints", []), key=_relative_margin)
+    out = [("Constraints (binding first)", ["", "constraint", "value", "lower", "upper", "unit",
+                                           "relative margin"],
+            [["ok" if c["satisfied"] else "FAIL", c["name"], _fmt(c["value"]), _fmt(c["lower"]),
+              _fmt(c["upper"]), c["unit"], _fmt(_relative_margin(c))] for c in cons])]
+    audit = result.get("audit", {})
+    out.append((f"Physics audit — verdict: {audit.get('verdict', '–')}",
+                ["", "figure", "source", "reference area", "area m²", "C_P", "Betz", "C_D",
+                 "(4/27)·C_D", "flags"],
+                [["!!" if ln["flags"] else "", ln["figure"], ln["source"], ln["area_name"],
+                  _fmt(ln["area_m2"]), _fmt(ln["power_coefficient"]), _fmt(ln["betz_limit"]),
+                  _fmt(ln["drag_coefficient"]), _fmt(ln["drag_bound"]), "; ".join(ln["flags"])]
+                 for ln in audit.get("lines", [])]))
+    design_rows = []
+    for name, q in result.get("design", {}).items():
+        if isinstance(q, dict) and "value" in q:
+            design_rows.append([name, _fmt(q["value"]), q.get("unit", ""),
+                                q.get("description", "")])
+    out.append(("Design", ["quantity", "value", "unit", "note"], design_rows))
+    sails = result.get("design", {}).get("sails_by_speed")
+    if sails:
+        keys = list(sails[0])
+        out.append(("Sails by case", keys, [[_fmt(s[k]) for k in keys] for s in sails]))
+    solver = result.get("solver", {})
+    out.append(("Solver", ["item", "value"], [[k, _fmt(v)] for k, v in solver.items()]))
+    return out
+
+
+def _md_table(header, rows) -> str:
+    esc = [[str(x).replace("|", "\\|") for x in r] for r in rows]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(r) + " |" for r in esc]
+    return "\n".join(lines)
+
+
+def _headline(result: dict) -> str:
+    study = result.get("study", {})
+    status = result.get("status", "unknown")
+    failed = [c["name"] for c in result.get("constraints", []) if not c["satisfied"]]
+    text = f"status: **{status}**"
+    if failed:
+        text += " — failed: " + "; ".join(failed)
+    flagged = result.get("audit", {}).get("flagged_seed_figures", 0)
+    if flagged:
+        text += (f" — {flagged} line(s) of the seeds' figures break a physical bound and are "
+                 "flagged below")
+    return f"{study.get('name', '?')} ({result.get('kind', '?')})", text
+
+
+def report_markdown(result: dict, figures: dict[str, bytes]) -> str:
+    title, headline = _headline(result)
+    parts = [f"# {title}", "", headline, "", result.get("study", {}).get("description", "")]
+    for name, header, rows in _sections(result):
+        parts += ["", f"## {name}", "", _md_table(header, rows)]
+    if figures:
+        parts += ["", "## Figures", ""]
+        for fname in figures:
+            parts += [f"![{FIGURE_CAPTIONS.get(fname, fname)}]({fname})", ""]
+    v = result.get("versions", {})
+    parts += ["", f"_sailopt {v.get('sailopt', '?')}, casadi {v.get('casadi', '?')}, "
+              f"python {v.get('python', '?')}_", ""]
+    return "\n".join(parts)
+
+
+def report_html(result: dict, figures: dict[str, bytes]) -> str:
+    title, headline = _headline(result)
+    h = html.escape
+    body = [f"<h1>{h(title)}</h1>",
+            f"<p class='status'>{h(headline).replace('**', '')}</p>",
+            f"<p>{h(result.get('study', {}).get('description', ''))}</p>"]
+    for name, header, rows in _sections(result):
+        body.append(f"<h2>{h(name)}</h2><table><tr>" + "".join(f"<th>{h(c)}</th>" for c in header)
+                    + "</tr>")
+        for r in rows:
+            cls = " class='bad'" if r and r[0] in ("FAIL", "!!") else ""
+            body.append(f"<tr{cls}>" + "".join(f"<td>{h(str(c))}</td>" for c in r) + "</tr>")
+        body.append("</table>")
+    if figures:
+        body.append("<h2>Figures</h2>")
+        for fname, data in figures.items():
+            b64 = base64.b64encode(data).decode("ascii")
+            cap = h(FIGURE_CAPTIONS.get(fname, fname))
+            body.append(f"<figure><img alt='{cap}' src='data:image/png;base64,{b64}'>"
+                        f"<figcaption>{cap}</figcaption></figure>")
+    style = ("body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}"
+             "table{border-collapse:collapse;font-size:13px;margin-bottom:1em}"
+             "td,th{border:1px solid #ccc;padding:3px 6px;text-align:left}"
+             "tr.bad td{background:#fde2e1}.status{font-size:16px}img{max-width:100%}")
+    return (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{h(title)}</title>"
+            f"<style>{style}</style></head><body>{''.join(body)}</body></html>\n")
+
+
+def figures_for(result: dict, tables: dict) -> dict[str, bytes]:
+    """The figures of this study kind (none for kinds without figures yet)."""
+    if result.get("kind") == "sizing" and "poses" in tables:
+        from .sizing_plots import sizing_figures
+
+        return sizing_figures(result, tables)
+    return {}
+
+
+def report_files(result: dict, tables: dict) -> dict[str, bytes]:
+    """All report files of a result, in memory (written with the rest of the bundle)."""
+    figs = figures_for(result, tables)
+    files = dict(figs)
+    files["report.md"] = report_markdown(result, figs).encode("utf-8")
+    files["report.html"] = report_html(result, figs).encode("utf-8")
+    return files
+
+
+def load_tables(result_dir: Path) -> dict:
+    tables = {}
+    for path in sorted(result_dir.glob("*.csv")):
+        with path.open(newline="", encoding="utf-8") as fh:
+            rows = list(csv.reader(fh))
+        if rows:
+            header = rows[0]
+            body = [[v if h == "case" else float(v) if v not in ("", "nan") else float("nan")
+                     for h, v in zip(header, r, strict=True)] for r in rows[1:]]
+            tables[path.stem] = (header, body)
+    return tables
+
+
+def regenerate_report(result_dir: str | Path) -> list[Path]:
+    """Rewrite the report files of an existing result directory (each file atomically)."""
+    d = Path(result_dir)
+    result = json.loads((d / "result.json").read_text(encoding="utf-8"))
+    written = []
+    for name, data in report_files(result, load_tables(d)).items():
+        path = d / name
+        if name.endswith(".png"):
+            tmp = path.with_name(f".{name}.tmp")
+            tmp.write_bytes(data)
+            tmp.replace(path)
+        else:
+            atomic_write_text(path, data.decode("utf-8"))
+        written.append(path)
+    return written

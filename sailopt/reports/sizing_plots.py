@@ -1,0 +1,129 @@
+"""Figures of a sizing result: leg force and leg length envelopes against wind direction, and a
+3-D drawing of platform, legs, mast and sail at home and at the extreme tilt."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from matplotlib.ticker import MaxNLocator
+
+from ..config.loader import parse_study_dict
+from ..physics.platform import tilt_pose, upper_nodes_world
+from ..studies import build
+from .figures import new_figure, png_bytes
+
+
+def _columns(header, rows):
+    cols = {h: [r[i] for r in rows] for i, h in enumerate(header)}
+    return {k: (np.array(v, dtype=float) if k != "case" else np.array(v)) for k, v in cols.items()}
+
+
+def leg_force_envelope_png(result: dict, poses) -> bytes:
+    header, rows = poses
+    c = _columns(header, rows)
+    legs = [h[1:-2] for h in header if h.startswith("f") and h.endswith("_N")]
+    cases = list(dict.fromkeys(c["case"].tolist()))
+    rating = result["study"]["platform"]["leg_force_rating_N"]
+    fig, axes = new_figure(3.2 * len(cases), 3.4, ncols=len(cases), squeeze=False)
+    for ax, case in zip(axes[0], cases, strict=True):
+        sel = c["case"] == case
+        alpha = c["alpha_deg"][sel]
+        order = np.unique(alpha)
+        for leg in legs:
+            f = c[f"f{leg}_N"][sel] / 1e3
+            hi = [f[alpha == a].max() for a in order]
+            lo = [f[alpha == a].min() for a in order]
+            line, = ax.plot(order, hi, label=f"leg {leg}")
+            ax.plot(order, lo, color=line.get_color(), ls=":")
+        if np.abs(c["f3_N"][sel]).max() > 0.3 * rating:
+            ax.axhline(rating / 1e3, color="k", ls="--", lw=0.8)
+            ax.axhline(-rating / 1e3, color="k", ls="--", lw=0.8)
+            ax.text(order[-1], rating / 1e3, "rating ", va="top", ha="right", fontsize=7)
+        ax.set_title(case, fontsize=8)
+        ax.set_xlabel("wind direction α (deg)")
+        ax.set_xticks(np.arange(0, 361, 90))
+    axes[0][0].set_ylabel("leg force (kN, + compression)\nsolid max, dotted min over tilts")
+    axes[0][-1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    return png_bytes(fig)
+
+
+def leg_length_envelope_png(result: dict, poses) -> bytes:
+    header, rows = poses
+    c = _columns(header, rows)
+    legs = [h[1:-2] for h in header if h.startswith("L") and h.endswith("_m")]
+    pf = result["study"]["platform"]
+    fig, ax = new_figure(6.0, 3.4)
+    alpha = c["alpha_deg"]
+    order = np.unique(alpha)
+    for leg in legs:
+        L = c[f"L{leg}_m"]
+        line, = ax.plot(order, [L[alpha == a].max() for a in order], label=f"leg {leg}")
+        ax.plot(order, [L[alpha == a].min() for a in order], color=line.get_color(), ls=":")
+    for lim, name in ((pf["leg_length_min_m"], "L_min"), (pf["leg_length_max_m"], "L_max")):
+        ax.axhline(lim, color="k", ls="--", lw=0.8)
+        ax.text(order[-1], lim, f" {name}", va="bottom", ha="right", fontsize=7)
+    ax.set_xlabel("wind direction α (deg)")
+    ax.set_ylabel("leg length (m)\nsolid max, dotted min over tilts")
+    ax.set_xticks(np.arange(0, 361, 45))
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    return png_bytes(fig)
+
+
+def _draw_station(ax, geom, p, R, sail_outer_m, sail_inner_m, aero_height_m, title):
+    lower = geom.lower_nodes_m
+    upper = np.asarray(upper_nodes_world(geom, p, R))
+    for tri, colour in ((lower, "0.4"), (upper, "tab:blue")):
+        loop = np.column_stack([tri, tri[:, :1]])
+        ax.plot(*loop, color=colour, lw=1.5)
+    for lo, up in geom.legs:
+        seg = np.column_stack([lower[:, lo], upper[:, up]])
+        ax.plot(*seg, color="tab:orange", lw=1.2)
+    top = p + R @ np.array([0.0, 0.0, aero_height_m])
+    ax.plot(*np.column_stack([p, top]), color="k", lw=1.5)
+    t = np.linspace(0, 2 * np.pi, 73)
+    for radius in (sail_outer_m / 2, sail_inner_m / 2):
+        ring = np.vstack([radius * np.cos(t), radius * np.sin(t), np.zeros_like(t)])
+        pts = top[:, None] + R @ ring
+        ax.plot(*pts, color="tab:green", lw=1.0)
+    ax.set_title(title, fontsize=8)
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(MaxNLocator(4))
+    ax.set_xlabel("X0 (m)")
+    ax.set_ylabel("Y0 (m)")
+    ax.set_zlabel("Z0 (m)")
+    span = max(sail_outer_m / 2, geom.lower_circumradius_m) * 1.1
+    ax.set_xlim(-span, span)
+    ax.set_ylim(-span, span)
+    ax.set_zlim(0, geom.height_m + aero_height_m + 1)
+    ax.set_box_aspect((1, 1, (geom.height_m + aero_height_m + 1) / (2 * span)))
+
+
+def station_3d_png(result: dict) -> bytes:
+    study = parse_study_dict(result["study"], "result.json")
+    geom = build.platform_geometry(study.platform)
+    wb = study.working_body
+    aero_h = wb.aero_centre_height_m or wb.mast_length_m
+    sail = result["design"]["sails_by_speed"][0]
+    beta = math.radians(max(study.loads.tilt_deg, result["design"]["breakdown_angle"]["value"]))
+    fig, _ = new_figure(8.0, 4.6)
+    fig.clf()
+    for i, (phi, title) in enumerate(((0.0, "home pose"),
+                                      (beta, f"tilted {math.degrees(beta):.1f}° downwind, α = 0"))):
+        ax = fig.add_subplot(1, 2, i + 1, projection="3d")
+        p, R = tilt_pose(geom, 0.0, phi, wb.mass_centre_height_m)
+        _draw_station(ax, geom, p, R, sail["outer_diameter_m"], sail["inner_diameter_m"], aero_h,
+                      title)
+        ax.view_init(elev=12, azim=-30)
+    fig.suptitle(f"one of {sail['n_sails']} sails (D = {sail['outer_diameter_m']:.2f} m) drawn at "
+                 "the aerodynamic centre; legs orange, upper platform blue", fontsize=8)
+    return png_bytes(fig)
+
+
+def sizing_figures(result: dict, tables: dict) -> dict[str, bytes]:
+    poses = tables["poses"]
+    return {
+        "fig_leg_forces.png": leg_force_envelope_png(result, poses),
+        "fig_leg_lengths.png": leg_length_envelope_png(result, poses),
+        "fig_station_3d.png": station_3d_png(result),
+    }
