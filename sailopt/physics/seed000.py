@@ -60,6 +60,53 @@ MODELS = ("printed", "printed_tangent", "consistent")
 AXES = ("world", "body")
 
 
+# --- validation helpers (skipped for CasADi symbols) ------------------------------------------
+
+
+def _finite(name, value) -> float:
+    arr = np.asarray(value.full() if isinstance(value, ca.DM) else value, dtype=float)
+    if arr.size != 1 or not np.isfinite(arr).all():
+        raise ValueError(f"{name} must be a finite scalar, got {value!r}")
+    return float(arr.ravel()[0])
+
+
+def _check_positive(name, value) -> None:
+    if not bk.is_symbolic(value) and _finite(name, value) <= 0.0:
+        raise ValueError(f"{name} must be > 0, got {value!r}")
+
+
+def _check_body(body) -> None:
+    if not isinstance(body, SeedWorkingBody):
+        raise ValueError(f"body must be a SeedWorkingBody, got {body!r}")
+
+
+def _check_choice(name, value, allowed) -> None:
+    if value not in allowed:
+        raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
+
+
+def _entries(name, vec, n):
+    """The n entries of a vector (list/tuple/numpy/DM or CasADi column) as a list of scalars."""
+    if bk.is_symbolic(vec):
+        if vec.numel() != n:
+            raise ValueError(f"{name} must have {n} entries, got shape {vec.shape}")
+        return [vec[i] for i in range(n)]
+    if isinstance(vec, list | tuple) and any(bk.is_symbolic(v) for v in vec):
+        if len(vec) != n:
+            raise ValueError(f"{name} must have {n} entries, got {len(vec)}")
+        return list(vec)
+    arr = np.asarray(vec.full() if isinstance(vec, ca.DM) else vec, dtype=float).ravel()
+    if arr.shape != (n,) or not np.isfinite(arr).all():
+        raise ValueError(f"{name} must be a finite vector of {n} entries, got {vec!r}")
+    return [float(a) for a in arr]
+
+
+def _scalar_angle(name, value):
+    if not bk.is_symbolic(value):
+        _finite(name, value)
+    return value
+
+
 def rod_and_tip_mass_properties(mass_kg, mast_length_m, tip_mass_fraction=0.0):
     """(O1S in m, J_SX in kg·m²) of a WB made of a point mass ``tip_mass_fraction``·m at the mast
     top and the rest spread uniformly along the mast from O1 (a slender rod).
@@ -140,53 +187,6 @@ class SeedWorkingBody:
     def weight_N(self) -> float:
         """G = m g (N), counted positive; gravity points to −z."""
         return self.mass_kg * self.gravity_m_s2
-
-
-# --- validation helpers (skipped for CasADi symbols) ------------------------------------------
-
-
-def _finite(name, value) -> float:
-    arr = np.asarray(value.full() if isinstance(value, ca.DM) else value, dtype=float)
-    if arr.size != 1 or not np.isfinite(arr).all():
-        raise ValueError(f"{name} must be a finite scalar, got {value!r}")
-    return float(arr.ravel()[0])
-
-
-def _check_positive(name, value) -> None:
-    if not bk.is_symbolic(value) and _finite(name, value) <= 0.0:
-        raise ValueError(f"{name} must be > 0, got {value!r}")
-
-
-def _check_body(body) -> None:
-    if not isinstance(body, SeedWorkingBody):
-        raise ValueError(f"body must be a SeedWorkingBody, got {body!r}")
-
-
-def _check_choice(name, value, allowed) -> None:
-    if value not in allowed:
-        raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
-
-
-def _entries(name, vec, n):
-    """The n entries of a vector (list/tuple/numpy/DM or CasADi column) as a list of scalars."""
-    if bk.is_symbolic(vec):
-        if vec.numel() != n:
-            raise ValueError(f"{name} must have {n} entries, got shape {vec.shape}")
-        return [vec[i] for i in range(n)]
-    if isinstance(vec, list | tuple) and any(bk.is_symbolic(v) for v in vec):
-        if len(vec) != n:
-            raise ValueError(f"{name} must have {n} entries, got {len(vec)}")
-        return list(vec)
-    arr = np.asarray(vec.full() if isinstance(vec, ca.DM) else vec, dtype=float).ravel()
-    if arr.shape != (n,) or not np.isfinite(arr).all():
-        raise ValueError(f"{name} must be a finite vector of {n} entries, got {vec!r}")
-    return [float(a) for a in arr]
-
-
-def _scalar_angle(name, value):
-    if not bk.is_symbolic(value):
-        _finite(name, value)
-    return value
 
 
 def dynamic_force_N(body: SeedWorkingBody, v_W_m_s):

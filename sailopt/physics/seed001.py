@@ -121,7 +121,10 @@ def seed001_first_stage(body: SeedWorkingBody, v_W_m_s, T1_s, n_steps,
         given = np.full(n, body.weight_N)
         name = reaction
     else:
-        values = np.asarray(reaction, dtype=float).ravel()
+        try:
+            values = np.asarray(reaction, dtype=float).ravel()
+        except (TypeError, ValueError):
+            values = np.array([np.nan])
         if values.size not in (1, n) or not np.isfinite(values).all():
             raise ValueError(f"reaction must be {FIRST_STAGE_REACTIONS}, a finite number or "
                              f"{n} finite numbers (N), got {reaction!r}")

@@ -12,7 +12,7 @@ import html
 import json
 from pathlib import Path
 
-from ..studies.results import atomic_write_text
+from ..studies.results import atomic_write_text, to_json_text
 
 FIGURE_CAPTIONS = {
     "fig_leg_forces.png": "Leg forces against wind direction, envelope over the tilts (quasi-static)",
@@ -143,7 +143,9 @@ def figures_for(result: dict, tables: dict) -> dict[str, bytes]:
 
 
 def report_files(result: dict, tables: dict) -> dict[str, bytes]:
-    """All report files of a result, in memory (written with the rest of the bundle)."""
+    """All report files of a result, in memory (written with the rest of the bundle). The result
+    goes through its JSON form first, so a report made now equals one regenerated later."""
+    result = json.loads(to_json_text(result))
     figs = figures_for(result, tables)
     files = dict(figs)
     files["report.md"] = report_markdown(result, figs).encode("utf-8")

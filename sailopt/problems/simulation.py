@@ -1,0 +1,329 @@
+"""Time-domain simulation of the working body (:mod:`sailopt.physics.dynamics`) and its static
+equilibrium.
+
+:class:`StationSimulator` builds the CasADi functions once per model and windage law (SX): the
+right-hand side, a fixed-step RK4 step and, per run length N, its ``mapaccum`` over N steps, so a
+long run is one CasADi call. Inputs are sampled on the step grid t_k = k·dt and taken piecewise
+linear in time inside each step: the wind [V (m/s), α (rad)] and the six preloads l_c (m), whose
+rate l̇_c is then constant per step (so the preload actuator's work is integrated exactly).
+The energy flows ∫P_aero, ∫P_PTO, ∫P_elec, ∫P_friction, ∫P_preload are integrated as extra states
+by the same RK4 stages, which makes the energy balance close to the integrator's order.
+``method="cvodes"`` replaces the RK4 step by CasADi's ``integrator('cvodes')`` on each step (the
+same linear input interpolation), for a check of the fixed-step result against an adaptive BDF.
+
+The windage is a control law: a CasADi-compatible function ``law(model, motion, wind)`` of the
+body motion (:class:`~sailopt.physics.dynamics.BodyMotion`) and the wind, e.g.
+:func:`in_phase_windage_law`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, fields
+
+import casadi as ca
+import numpy as np
+
+from sailopt import backend as B
+from sailopt.errors import NotConvergedError
+from sailopt.physics.body import GRAVITY_M_S2
+from sailopt.physics.dynamics import (
+    STATE_NAMES,
+    STATE_SIZE,
+    BodyMotion,
+    StationModel,
+    aerodynamic_load,
+    body_loads,
+    controls_vector,
+    effective_windage,
+    energies,
+    leg_state,
+    motion_from_state,
+    powers,
+    state_derivative,
+    tilt_angle_rad,
+)
+from sailopt.physics.rotations import downwind_unit_vector, rotation_from_rpy
+
+WindageLaw = Callable[[StationModel, BodyMotion, object], object]
+_N_WORK = 5  # aero, PTO, electrical, friction, preload
+_N_INPUT = 16  # wind (2) and preloads (6) at both ends of a step
+
+
+def constant_windage_law(windage: float) -> WindageLaw:
+    """u(t) = ``windage`` (-), checked against the model's [u_min, 1] when used."""
+    value = float(windage)
+
+    def law(model: StationModel, motion: BodyMotion, wind):
+        effective_windage(model, value, 0.0)  # range check only
+        return value
+    return law
+
+
+def downwind_speed_m_s(model: StationModel, motion: BodyMotion, wind):
+    """v_dw = v_ac · d̂(α) (m/s): downwind speed of the aerodynamic centre."""
+    arm = model.aero_centre_height_m * motion.R[:, 2]
+    v_ac = motion.v_m_s + B.cross(motion.omega_rad_s, arm)
+    return B.dot(v_ac, downwind_unit_vector(wind[1]))
+
+
+def in_phase_windage_law(width_m_s: float = 0.05) -> WindageLaw:
+    """u = u_min + (1 − u_min)·σ(v_dw/ε): sail open while the aerodynamic centre moves downwind,
+    closed to u_min on the upwind stroke (ε = ``width_m_s``, m/s); the force then works with the
+    motion (physics.md: net power needs the force modulated in phase with the motion)."""
+    if not (math.isfinite(width_m_s) and width_m_s > 0):
+        raise ValueError(f"width_m_s must be finite and > 0 m/s, got {width_m_s!r}")
+
+    def law(model: StationModel, motion: BodyMotion, wind):
+        u_min = model.windage_min
+        return u_min + (1.0 - u_min) * B.sigmoid(downwind_speed_m_s(model, motion, wind),
+                                                 width_m_s)
+    return law
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """Sampled trajectory on t_k = k·dt (arrays with N + 1 rows; per-leg arrays N + 1 × 6).
+
+    Powers and energies as in :mod:`sailopt.physics.dynamics`; ``*_work_J`` are the running
+    integrals of the powers from the integrator (RK4 stages or CVODES), the preload power uses
+    the forward preload rate of each step (the last sample repeats the last step's rate)."""
+
+    time_s: np.ndarray
+    state: np.ndarray
+    wind_speed_m_s: np.ndarray
+    wind_direction_rad: np.ndarray
+    windage: np.ndarray
+    preloads_m: np.ndarray
+    leg_lengths_m: np.ndarray
+    leg_rates_m_s: np.ndarray
+    leg_forces_N: np.ndarray
+    tilt_rad: np.ndarray
+    aero_power_W: np.ndarray
+    pto_power_W: np.ndarray
+    electrical_power_W: np.ndarray
+    friction_power_W: np.ndarray
+    preload_power_W: np.ndarray
+    kinetic_energy_J: np.ndarray
+    gravity_energy_J: np.ndarray
+    leg_potential_energy_J: np.ndarray
+    aero_work_J: np.ndarray
+    pto_work_J: np.ndarray
+    electrical_work_J: np.ndarray
+    friction_work_J: np.ndarray
+    preload_work_J: np.ndarray
+
+    @property
+    def mechanical_energy_J(self) -> np.ndarray:
+        return self.kinetic_energy_J + self.gravity_energy_J + self.leg_potential_energy_J
+
+    @property
+    def energy_balance_residual_J(self) -> np.ndarray:
+        """ΔE_mech + W_PTO + W_friction − W_preload − W_aero (J): zero for an exact integration."""
+        return (self.mechanical_energy_J - self.mechanical_energy_J[0] + self.pto_work_J
+                + self.friction_work_J - self.preload_work_J - self.aero_work_J)
+
+    def csv_header(self) -> list[str]:
+        """Column names (with units) of :meth:`to_csv_rows`; per-leg columns numbered 1–6."""
+        header = []
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.name == "state":
+                header += [f"state_{name}" for name in STATE_NAMES]
+            elif value.ndim == 2:
+                header += [_leg_column(f.name, i) for i in range(value.shape[1])]
+            else:
+                header.append(f.name)
+        return header
+
+    def to_csv_rows(self) -> list[list[float]]:
+        """One row per sample, columns as :meth:`csv_header` (for ``ResultBundle.add_table``)."""
+        columns = [getattr(self, f.name) for f in fields(self)]
+        table = np.column_stack([c if c.ndim == 2 else c[:, None] for c in columns])
+        return table.tolist()
+
+
+def _leg_column(name: str, leg: int) -> str:
+    for unit in ("_m_s", "_m", "_N"):
+        if name.endswith(unit):
+            return f"{name[: -len(unit)]}_{leg + 1}{unit}"
+    return f"{name}_{leg + 1}"
+
+
+def _series(name: str, value, n_samples: int, width: int | None = None) -> np.ndarray:
+    arr = np.asarray(value, dtype=float)
+    target = (n_samples,) if width is None else (n_samples, width)
+    if width is not None and arr.ndim == 1 and arr.size == width:
+        arr = np.broadcast_to(arr, target)
+    elif arr.ndim == 0:
+        arr = np.full(target, float(arr))
+    if arr.shape != target or not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be a finite scalar{'' if width is None else f', {width} values'}"
+                         f" or an array of shape {target} (one row per sample), got shape "
+                         f"{np.shape(value)}")
+    return np.array(arr)
+
+
+class StationSimulator:
+    """CasADi model of one station and windage law, built once and reused for every run."""
+
+    def __init__(self, model: StationModel, windage_law: WindageLaw | None = None):
+        if not isinstance(model, StationModel):
+            raise ValueError(f"model must be a StationModel, got {model!r}")
+        self.model = model
+        self.windage_law = windage_law or constant_windage_law(1.0)
+        x = ca.SX.sym("x", STATE_SIZE)
+        lc = ca.SX.sym("lc", 6)
+        lc_rate = ca.SX.sym("lc_rate", 6)
+        wind = ca.SX.sym("wind", 2)
+        u = self.windage_law(model, motion_from_state(x), wind)
+        controls = ca.vertcat(u, lc)
+        xdot = state_derivative(model, x, controls, wind)
+        pw = powers(model, x, controls, wind, lc_rate)
+        work_rate = ca.vertcat(*pw)
+        self.ode = ca.Function("ode", [x, lc, lc_rate, wind], [xdot, work_rate],
+                               ["x", "lc", "lc_rate", "wind"], ["xdot", "work_rate"])
+        legs = leg_state(model, x, lc)
+        en = energies(model, x, controls)
+        R = rotation_from_rpy(x[3], x[4], x[5])
+        aero = aerodynamic_load(model, motion_from_state(x), u, wind)
+        self.outputs = ca.Function(
+            "outputs", [x, lc, lc_rate, wind],
+            [legs.lengths_m, legs.rates_m_s, legs.forces_N, tilt_angle_rad(R), aero.windage,
+             work_rate, ca.vertcat(*en)])
+        self._rk4 = self._build_rk4()
+        self._cvodes = None
+        self._accumulated: dict[tuple[str, int], ca.Function] = {}
+
+    def _augmented_rhs(self, xa, inputs, fraction):
+        x = xa[:STATE_SIZE]
+        wind = (1 - fraction) * inputs[0:2] + fraction * inputs[2:4]
+        lc = (1 - fraction) * inputs[4:10] + fraction * inputs[10:16]
+        return x, wind, lc
+
+    def _build_rk4(self) -> ca.Function:
+        xa = ca.SX.sym("xa", STATE_SIZE + _N_WORK)
+        inputs = ca.SX.sym("inputs", _N_INPUT)
+        dt = ca.SX.sym("dt")
+        lc_rate = (inputs[10:16] - inputs[4:10]) / dt
+
+        def f(state, fraction):
+            x, wind, lc = self._augmented_rhs(state, inputs, fraction)
+            xdot, work_rate = self.ode(x, lc, lc_rate, wind)
+            return ca.vertcat(xdot, work_rate)
+
+        k1 = f(xa, 0.0)
+        k2 = f(xa + 0.5 * dt * k1, 0.5)
+        k3 = f(xa + 0.5 * dt * k2, 0.5)
+        k4 = f(xa + dt * k3, 1.0)
+        step = xa + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        return ca.Function("rk4_step", [xa, inputs, dt], [step])
+
+    def _build_cvodes(self) -> ca.Function:
+        xa = ca.SX.sym("xa", STATE_SIZE + _N_WORK)
+        par = ca.SX.sym("par", _N_INPUT + 1)
+        tau = ca.SX.sym("tau")  # time within the step / dt
+        inputs, dt = par[:_N_INPUT], par[_N_INPUT]
+        x, wind, lc = self._augmented_rhs(xa, inputs, tau)
+        xdot, work_rate = self.ode(x, lc, (inputs[10:16] - inputs[4:10]) / dt, wind)
+        dae = {"x": xa, "p": par, "t": tau, "ode": dt * ca.vertcat(xdot, work_rate)}
+        integ = ca.integrator("cvodes_step", "cvodes", dae, 0.0, 1.0,
+                              {"abstol": 1e-12, "reltol": 1e-10})
+        xa_mx = ca.MX.sym("xa", STATE_SIZE + _N_WORK)
+        inputs_mx = ca.MX.sym("inputs", _N_INPUT)
+        dt_mx = ca.MX.sym("dt")
+        out = integ(x0=xa_mx, p=ca.vertcat(inputs_mx, dt_mx))["xf"]
+        return ca.Function("cvodes_step", [xa_mx, inputs_mx, dt_mx], [out])
+
+    def _accumulator(self, method: str, n_steps: int) -> ca.Function:
+        key = (method, n_steps)
+        if key not in self._accumulated:
+            if method == "rk4":
+                step = self._rk4
+            else:
+                if self._cvodes is None:
+                    self._cvodes = self._build_cvodes()
+                step = self._cvodes
+            self._accumulated[key] = step.mapaccum("simulate", n_steps)
+        return self._accumulated[key]
+
+    def simulate(self, x0, step_s: float, n_steps: int, wind_speed_m_s, wind_direction_rad,
+                 preloads_m=0.0, method: str = "rk4") -> SimulationResult:
+        """Integrate from state ``x0`` (12) over ``n_steps`` steps of ``step_s`` (s).
+
+        ``wind_speed_m_s`` (at the shear reference height) and ``wind_direction_rad``: scalars or
+        N + 1 samples; ``preloads_m``: a scalar, 6 values or (N + 1) × 6 samples (m), all
+        piecewise linear in time. ``method``: "rk4" (fixed step) or "cvodes"."""
+        if method not in ("rk4", "cvodes"):
+            raise ValueError(f"method must be 'rk4' or 'cvodes', got {method!r}")
+        if not (isinstance(n_steps, int | np.integer) and n_steps >= 1):
+            raise ValueError(f"n_steps must be an integer >= 1, got {n_steps!r}")
+        if not (math.isfinite(step_s) and step_s > 0):
+            raise ValueError(f"step_s must be finite and > 0 s, got {step_s!r}")
+        x0 = np.asarray(x0, dtype=float).ravel()
+        if x0.shape != (STATE_SIZE,) or not np.all(np.isfinite(x0)):
+            raise ValueError(f"x0 must be a finite 12-state, got {x0!r}")
+        n = int(n_steps)
+        speed = _series("wind_speed_m_s", wind_speed_m_s, n + 1)
+        if np.any(speed < 0):
+            raise ValueError(f"wind_speed_m_s must be >= 0 m/s, got minimum {speed.min()!r}")
+        direction = _series("wind_direction_rad", wind_direction_rad, n + 1)
+        lc = _series("preloads_m", preloads_m, n + 1, 6)
+        samples = np.column_stack([speed, direction, lc])  # (N + 1) × 8
+        inputs = np.hstack([samples[:-1, :2], samples[1:, :2], samples[:-1, 2:], samples[1:, 2:]])
+        xa0 = np.concatenate([x0, np.zeros(_N_WORK)])
+        traj = self._accumulator(method, n)(xa0, inputs.T, ca.DM.ones(1, n) * step_s)
+        xa = np.hstack([xa0[:, None], np.asarray(traj)])  # (12 + 5) × (N + 1)
+        lc_rate = np.diff(lc, axis=0) / step_s
+        lc_rate = np.vstack([lc_rate, lc_rate[-1:]])
+        outs = self.outputs.map(n + 1)(xa[:STATE_SIZE], lc.T, lc_rate.T, samples[:, :2].T)
+        L, Ldot, f, tilt, windage, power, energy = (np.asarray(o) for o in outs)
+        work = xa[STATE_SIZE:]
+        return SimulationResult(
+            time_s=step_s * np.arange(n + 1), state=xa[:STATE_SIZE].T, wind_speed_m_s=speed,
+            wind_direction_rad=direction, windage=windage.ravel(), preloads_m=lc,
+            leg_lengths_m=L.T, leg_rates_m_s=Ldot.T, leg_forces_N=f.T, tilt_rad=tilt.ravel(),
+            aero_power_W=power[0], pto_power_W=power[1], electrical_power_W=power[2],
+            friction_power_W=power[3], preload_power_W=power[4], kinetic_energy_J=energy[0],
+            gravity_energy_J=energy[1], leg_potential_energy_J=energy[2], aero_work_J=work[0],
+            pto_work_J=work[1], electrical_work_J=work[2], friction_work_J=work[3],
+            preload_work_J=work[4])
+
+
+def static_equilibrium(model: StationModel, preloads_m=0.0, wind_speed_m_s: float = 0.0,
+                       wind_direction_rad: float = 0.0, windage: float = 1.0, guess=None,
+                       tolerance_N: float | None = None) -> np.ndarray:
+    """State at rest (12; zero velocities) where gravity, the legs with preloads l_c (m) and the
+    steady aerodynamic force balance: the six statics equations Σ wrench = 0 (seed 000 eq. 18
+    with the weight and the wind load), solved for [p; rpy] by CasADi's Newton rootfinder from
+    ``guess`` (12-state or pose 6; default the home pose). Raises NotConvergedError if the
+    residual stays above ``tolerance_N`` (default 1e-9 × weight, in N and N·m)."""
+    if not isinstance(model, StationModel):
+        raise ValueError(f"model must be a StationModel, got {model!r}")
+    if not (math.isfinite(wind_speed_m_s) and wind_speed_m_s >= 0):
+        raise ValueError(f"wind_speed_m_s must be finite and >= 0 m/s, got {wind_speed_m_s!r}")
+    controls = controls_vector(windage, preloads_m)
+    effective_windage(model, windage, wind_speed_m_s)
+    weight = model.mass.mass_kg * GRAVITY_M_S2
+    tol = 1e-9 * weight if tolerance_N is None else float(tolerance_N)
+    if guess is None:
+        q0 = np.concatenate([model.geometry.home_position_m, np.zeros(3)])
+    else:
+        q0 = np.asarray(guess, dtype=float).ravel()[:6]
+        if q0.shape != (6,) or not np.all(np.isfinite(q0)):
+            raise ValueError(f"guess must be a finite pose [p; rpy] or 12-state, got {guess!r}")
+    q = ca.SX.sym("q", 6)
+    zero = ca.SX.zeros(3)
+    motion = BodyMotion(q[0:3], rotation_from_rpy(q[3], q[4], q[5]), zero, zero)
+    wind = np.array([wind_speed_m_s, wind_direction_rad])
+    residual = body_loads(model, motion, controls, wind).total
+    G = ca.Function("statics", [q], [residual])
+    solver = ca.rootfinder("statics_newton", "newton", G,
+                           {"abstol": tol, "max_iter": 100, "error_on_fail": False})
+    q_sol = np.asarray(solver(q0)).ravel()
+    res = float(np.max(np.abs(np.asarray(G(q_sol)))))
+    if not (np.all(np.isfinite(q_sol)) and res <= tol):
+        raise NotConvergedError("static equilibrium", f"residual {res:.3g} > {tol:.3g}",
+                                f"pose {q_sol!r}")
+    return np.concatenate([q_sol, np.zeros(6)])
