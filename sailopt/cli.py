@@ -68,6 +68,18 @@ def _cmd_report(args) -> int:
     return 0
 
 
+def _cmd_bench(args) -> int:
+    from .bench import format_benchmarks, run_benchmarks, to_json
+    from .studies.results import atomic_write_text
+
+    report = run_benchmarks(args.only, quick=args.quick)
+    text = to_json(report)
+    if args.json:
+        atomic_write_text(Path(args.json), text)
+    print(format_benchmarks(report))
+    return 0 if all(r["status"] == "ok" for r in report["results"].values()) else 1
+
+
 def _cmd_platform(args) -> int:
     from .studies.platform_calc import run_platform_calculator
 
@@ -92,6 +104,12 @@ def build_parser() -> argparse.ArgumentParser:
     rp = sub.add_parser("report", help="regenerate report.html / report.md of a result directory")
     rp.add_argument("result_dir", help="a result directory written by 'sailopt run'")
     rp.set_defaults(func=_cmd_report)
+
+    b = sub.add_parser("bench", help="run the benchmark suite and print/save JSON")
+    b.add_argument("--json", help="also write the JSON report to this file")
+    b.add_argument("--only", nargs="+", help="run only these benchmarks")
+    b.add_argument("--quick", action="store_true", help="shorter runs (for a smoke test)")
+    b.set_defaults(func=_cmd_bench)
 
     k = sub.add_parser(
         "platform", help="six-leg platform kinematics and statics calculator",

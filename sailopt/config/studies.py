@@ -55,6 +55,52 @@ class SizingStudy(StudyCommon):
     loads: LoadCases = LoadCases()
 
 
+class SeedCase(Strict):
+    """The seeds' stated data (seed 000 §3.1, seed 001 §3–4)."""
+
+    rated_power_W: Positive = 1000.0
+    efficiency: Fraction = 0.5
+    wind_speed_m_s: Positive = 3.0
+    min_wind_speed_m_s: Positive = 2.5
+    mass_kg: Positive = 120.0
+    mast_length_m: Positive = 10.0
+    claimed_swing_power_W: Positive = 1290.0
+    claimed_omega_rad_s: Positive = 0.3
+    claimed_breakdown_angle_deg: Positive = 10.0
+
+
+class SeedAssumptions(Strict):
+    """Data the papers need and do not give: each is a named ASSUMPTION of the reproduction.
+    J_SX (kg·m²) about the axis through S normal to Q; L_s = O_1S (m); lever arms O_rO_c, O_rO_s
+    (m) of lift and drag in eq. 4's moment row; c_A, c_W on S_P; the wind-pulsation period H (s)
+    of seed 001 (T_1 = H/2); the stage-2 stroke h_C (m) and damping b (N·s/m) of seed 001 eq. 7;
+    the number of impulse steps n of seed 001 eq. 6."""
+
+    J_SX_kg_m2: Positive = 1000.0
+    L_s_m: Positive = 5.0
+    lever_OrOc_m: Annotated[float, Field(ge=-100, le=100, allow_inf_nan=False)] = 0.0
+    lever_OrOs_m: Annotated[float, Field(ge=-100, le=100, allow_inf_nan=False)] = 5.0
+    c_A: Annotated[float, Field(ge=-5, le=5, allow_inf_nan=False)] = 1.5
+    c_W: Annotated[float, Field(ge=0, le=5, allow_inf_nan=False)] = 1.24
+    pulsation_period_s: Positive = 4.0
+    stage2_stroke_m: Positive = 0.3
+    stage2_damping_N_s_m: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 0.0
+    stage1_steps: Annotated[int, Field(ge=2, le=100000)] = 200
+
+
+class SeedReproductionStudy(StudyCommon):
+    """Every seed figure or claim, sailopt's reproduction as printed, the consistent model's value
+    for the same case and a verdict; plus the Fig. 4 maps printed and consistent."""
+
+    kind: Literal["seed_reproduction"]
+    site: SiteConfig = SiteConfig()
+    case: SeedCase = SeedCase()
+    assumptions: SeedAssumptions = SeedAssumptions()
+    sail: SailConfig = SailConfig()
+    platform: PlatformConfig = PlatformConfig()
+
+
 STUDY_KINDS: dict[str, type[StudyCommon]] = {
     "sizing": SizingStudy,
+    "seed_reproduction": SeedReproductionStudy,
 }

@@ -19,9 +19,13 @@ What the printed equations do, and what the consistent form changes:
   (said to follow from 2–5) subtract it, as physics does.  Inserting eq. 9 into the printed eq. 2
   leaves z̈ = 2g.  :func:`seed000_state_derivative` keeps eq. 5 literally.
 * eq. 5/6 moment row: the moment about S of the platform's force −R at O1 is
-  ``+L_s (R_Y cos φ − R_Z sin φ)`` in the φ sense; eq. 5 has ``−L_s (R_Y cos φ + R_Z sin φ)``.
-  With the drag acting above S (a lever > 0) the printed sign makes the drag moment and the base
-  force's moment cancel; physically they add up to the mast-base moment (drag × height above O1).
+  ``+L_s (R_Y cos φ − R_Z sin φ)`` in the φ sense; eq. 5 puts ``L_s (R_Y cos φ + R_Z sin φ)``
+  into F, i.e. ``−L_s (R_Y cos φ + R_Z sin φ)`` on the right of eq. 2.  That term is exact if φ1
+  is a right-hand rotation about SX1 (mast top tilting *upwind*, the literal "rotation about SX1"),
+  but then the drag moment c_W·O_rO_s (drag above S) and D's rows belong to the opposite sense.
+  Either way one moment term has the wrong sign: with the drag above S the printed row makes the
+  drag moment and the base force's moment cancel, where physically they add up to the mast-base
+  moment (drag × height above O1).
 * eq. 6's M_R line ends in "· 1/2" and writes J_SX·X23 (a rate) for J_SX·Ẋ23; eq. 9 at φ = 0 has
   neither.  Both read as typos: default without the ½ and with the acceleration, the ½ on request.
 * eq. 11 is the tangent of eq. 6 at the operating point M (φ = 0) with the bracket evaluated at the

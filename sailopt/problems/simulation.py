@@ -44,11 +44,12 @@ from sailopt.physics.dynamics import (
     state_derivative,
     tilt_angle_rad,
 )
+from sailopt.physics.planar import PLANAR_STATE_SIZE, planar_motion, planar_state_derivative
 from sailopt.physics.rotations import downwind_unit_vector, rotation_from_rpy
 
 WindageLaw = Callable[[StationModel, BodyMotion, object], object]
 _N_WORK = 5  # aero, PTO, electrical, friction, preload
-_N_INPUT = 16  # wind (2) and preloads (6) at both ends of a step
+_N_INPUT = 8  # wind [V, α] and six preloads
 
 
 def constant_windage_law(windage: float) -> WindageLaw:
@@ -192,49 +193,14 @@ class StationSimulator:
             "outputs", [x, lc, lc_rate, wind],
             [legs.lengths_m, legs.rates_m_s, legs.forces_N, tilt_angle_rad(R), aero.windage,
              work_rate, ca.vertcat(*en)])
-        self._rk4 = self._build_rk4()
+        self._rk4 = rk4_step_function(self._rhs, STATE_SIZE + _N_WORK, _N_INPUT)
         self._cvodes = None
         self._accumulated: dict[tuple[str, int], ca.Function] = {}
 
-    def _augmented_rhs(self, xa, inputs, fraction):
-        x = xa[:STATE_SIZE]
-        wind = (1 - fraction) * inputs[0:2] + fraction * inputs[2:4]
-        lc = (1 - fraction) * inputs[4:10] + fraction * inputs[10:16]
-        return x, wind, lc
-
-    def _build_rk4(self) -> ca.Function:
-        xa = ca.SX.sym("xa", STATE_SIZE + _N_WORK)
-        inputs = ca.SX.sym("inputs", _N_INPUT)
-        dt = ca.SX.sym("dt")
-        lc_rate = (inputs[10:16] - inputs[4:10]) / dt
-
-        def f(state, fraction):
-            x, wind, lc = self._augmented_rhs(state, inputs, fraction)
-            xdot, work_rate = self.ode(x, lc, lc_rate, wind)
-            return ca.vertcat(xdot, work_rate)
-
-        k1 = f(xa, 0.0)
-        k2 = f(xa + 0.5 * dt * k1, 0.5)
-        k3 = f(xa + 0.5 * dt * k2, 0.5)
-        k4 = f(xa + dt * k3, 1.0)
-        step = xa + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-        return ca.Function("rk4_step", [xa, inputs, dt], [step])
-
-    def _build_cvodes(self) -> ca.Function:
-        xa = ca.SX.sym("xa", STATE_SIZE + _N_WORK)
-        par = ca.SX.sym("par", _N_INPUT + 1)
-        tau = ca.SX.sym("tau")  # time within the step / dt
-        inputs, dt = par[:_N_INPUT], par[_N_INPUT]
-        x, wind, lc = self._augmented_rhs(xa, inputs, tau)
-        xdot, work_rate = self.ode(x, lc, (inputs[10:16] - inputs[4:10]) / dt, wind)
-        dae = {"x": xa, "p": par, "t": tau, "ode": dt * ca.vertcat(xdot, work_rate)}
-        integ = ca.integrator("cvodes_step", "cvodes", dae, 0.0, 1.0,
-                              {"abstol": 1e-12, "reltol": 1e-10})
-        xa_mx = ca.MX.sym("xa", STATE_SIZE + _N_WORK)
-        inputs_mx = ca.MX.sym("inputs", _N_INPUT)
-        dt_mx = ca.MX.sym("dt")
-        out = integ(x0=xa_mx, p=ca.vertcat(inputs_mx, dt_mx))["xf"]
-        return ca.Function("cvodes_step", [xa_mx, inputs_mx, dt_mx], [out])
+    def _rhs(self, xa, inputs, input_rates):
+        """Augmented right-hand side [ẋ; work rates] for inputs [wind (2); l_c (6)]."""
+        xdot, work_rate = self.ode(xa[:STATE_SIZE], inputs[2:8], input_rates[2:8], inputs[0:2])
+        return ca.vertcat(xdot, work_rate)
 
     def _accumulator(self, method: str, n_steps: int) -> ca.Function:
         key = (method, n_steps)
@@ -243,7 +209,8 @@ class StationSimulator:
                 step = self._rk4
             else:
                 if self._cvodes is None:
-                    self._cvodes = self._build_cvodes()
+                    self._cvodes = cvodes_step_function(self._rhs, STATE_SIZE + _N_WORK,
+                                                        _N_INPUT)
                 step = self._cvodes
             self._accumulated[key] = step.mapaccum("simulate", n_steps)
         return self._accumulated[key]
@@ -257,21 +224,15 @@ class StationSimulator:
         piecewise linear in time. ``method``: "rk4" (fixed step) or "cvodes"."""
         if method not in ("rk4", "cvodes"):
             raise ValueError(f"method must be 'rk4' or 'cvodes', got {method!r}")
-        if not (isinstance(n_steps, int | np.integer) and n_steps >= 1):
-            raise ValueError(f"n_steps must be an integer >= 1, got {n_steps!r}")
-        if not (math.isfinite(step_s) and step_s > 0):
-            raise ValueError(f"step_s must be finite and > 0 s, got {step_s!r}")
+        n = _check_run(step_s, n_steps)
         x0 = np.asarray(x0, dtype=float).ravel()
         if x0.shape != (STATE_SIZE,) or not np.all(np.isfinite(x0)):
             raise ValueError(f"x0 must be a finite 12-state, got {x0!r}")
-        n = int(n_steps)
-        speed = _series("wind_speed_m_s", wind_speed_m_s, n + 1)
-        if np.any(speed < 0):
-            raise ValueError(f"wind_speed_m_s must be >= 0 m/s, got minimum {speed.min()!r}")
+        speed = _speed_series(wind_speed_m_s, n)
         direction = _series("wind_direction_rad", wind_direction_rad, n + 1)
         lc = _series("preloads_m", preloads_m, n + 1, 6)
         samples = np.column_stack([speed, direction, lc])  # (N + 1) × 8
-        inputs = np.hstack([samples[:-1, :2], samples[1:, :2], samples[:-1, 2:], samples[1:, 2:]])
+        inputs = np.hstack([samples[:-1], samples[1:]])
         xa0 = np.concatenate([x0, np.zeros(_N_WORK)])
         traj = self._accumulator(method, n)(xa0, inputs.T, ca.DM.ones(1, n) * step_s)
         xa = np.hstack([xa0[:, None], np.asarray(traj)])  # (12 + 5) × (N + 1)
@@ -289,6 +250,84 @@ class StationSimulator:
             gravity_energy_J=energy[1], leg_potential_energy_J=energy[2], aero_work_J=work[0],
             pto_work_J=work[1], electrical_work_J=work[2], friction_work_J=work[3],
             preload_work_J=work[4])
+
+
+def rk4_step_function(rhs, n_state: int, n_input: int) -> ca.Function:
+    """CasADi Function (x, [in_k; in_k+1], dt) → x_k+1: one classical RK4 step of
+    ẋ = rhs(x, in(t), in') with the inputs linear in time over the step (in' their constant
+    rate); ``rhs`` builds SX expressions."""
+    x = ca.SX.sym("x", n_state)
+    ends = ca.SX.sym("inputs", 2 * n_input)
+    dt = ca.SX.sym("dt")
+    start, end = ends[:n_input], ends[n_input:]
+    rate = (end - start) / dt
+
+    def f(state, fraction):
+        return rhs(state, (1.0 - fraction) * start + fraction * end, rate)
+
+    k1 = f(x, 0.0)
+    k2 = f(x + 0.5 * dt * k1, 0.5)
+    k3 = f(x + 0.5 * dt * k2, 0.5)
+    k4 = f(x + dt * k3, 1.0)
+    return ca.Function("rk4_step", [x, ends, dt], [x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)])
+
+
+def cvodes_step_function(rhs, n_state: int, n_input: int, reltol: float = 1e-10,
+                         abstol: float = 1e-12) -> ca.Function:
+    """As :func:`rk4_step_function`, integrated by CasADi's ``integrator('cvodes')`` (BDF,
+    adaptive) in the normalised step time τ = (t − t_k)/dt ∈ [0, 1]."""
+    x = ca.SX.sym("x", n_state)
+    par = ca.SX.sym("par", 2 * n_input + 1)
+    tau = ca.SX.sym("tau")
+    start, end, dt = par[:n_input], par[n_input:2 * n_input], par[2 * n_input]
+    ode = dt * rhs(x, (1.0 - tau) * start + tau * end, (end - start) / dt)
+    integ = ca.integrator("cvodes_step", "cvodes", {"x": x, "p": par, "t": tau, "ode": ode},
+                          0.0, 1.0, {"abstol": abstol, "reltol": reltol})
+    x_mx = ca.MX.sym("x", n_state)
+    ends_mx = ca.MX.sym("inputs", 2 * n_input)
+    dt_mx = ca.MX.sym("dt")
+    xf = integ(x0=x_mx, p=ca.vertcat(ends_mx, dt_mx))["xf"]
+    return ca.Function("cvodes_step", [x_mx, ends_mx, dt_mx], [xf])
+
+
+def simulate_planar(model: StationModel, alpha_rad: float, s0, step_s: float, n_steps: int,
+                    wind_speed_m_s, preloads_m=0.0, windage_law: WindageLaw | None = None):
+    """RK4 run of the planar model (:mod:`sailopt.physics.planar`) in the plane of the wind
+    direction ``alpha_rad``, inputs as in :meth:`StationSimulator.simulate`; returns
+    (time_s (N + 1), states (N + 1) × 6)."""
+    law = windage_law or constant_windage_law(1.0)
+    n = _check_run(step_s, n_steps)
+    s0 = np.asarray(s0, dtype=float).ravel()
+    if s0.shape != (PLANAR_STATE_SIZE,) or not np.all(np.isfinite(s0)):
+        raise ValueError(f"s0 must be a finite planar state of 6 entries, got {s0!r}")
+    speed = _speed_series(wind_speed_m_s, n)
+    lc = _series("preloads_m", preloads_m, n + 1, 6)
+
+    def rhs(s, inputs, _rates):
+        wind = ca.vertcat(inputs[0], alpha_rad)
+        u = law(model, planar_motion(alpha_rad, s), wind)
+        return planar_state_derivative(model, alpha_rad, s, ca.vertcat(u, inputs[1:7]),
+                                       inputs[0])
+
+    step = rk4_step_function(rhs, PLANAR_STATE_SIZE, 7).mapaccum("simulate_planar", n)
+    samples = np.column_stack([speed, lc])
+    traj = step(s0, np.hstack([samples[:-1], samples[1:]]).T, ca.DM.ones(1, n) * step_s)
+    return step_s * np.arange(n + 1), np.hstack([s0[:, None], np.asarray(traj)]).T
+
+
+def _check_run(step_s, n_steps) -> int:
+    if not (isinstance(n_steps, int | np.integer) and n_steps >= 1):
+        raise ValueError(f"n_steps must be an integer >= 1, got {n_steps!r}")
+    if not (math.isfinite(step_s) and step_s > 0):
+        raise ValueError(f"step_s must be finite and > 0 s, got {step_s!r}")
+    return int(n_steps)
+
+
+def _speed_series(wind_speed_m_s, n: int) -> np.ndarray:
+    speed = _series("wind_speed_m_s", wind_speed_m_s, n + 1)
+    if np.any(speed < 0):
+        raise ValueError(f"wind_speed_m_s must be >= 0 m/s, got minimum {speed.min()!r}")
+    return speed
 
 
 def static_equilibrium(model: StationModel, preloads_m=0.0, wind_speed_m_s: float = 0.0,

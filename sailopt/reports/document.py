@@ -18,6 +18,8 @@ FIGURE_CAPTIONS = {
     "fig_leg_forces.png": "Leg forces against wind direction, envelope over the tilts (quasi-static)",
     "fig_leg_lengths.png": "Leg lengths against wind direction with the stroke limits",
     "fig_station_3d.png": "The station at home and at the extreme tilt",
+    "fig_fig4_maps.png": "Seed 000 Fig. 4: reaction forces and moments against wind direction and "
+                         "tilt, as printed and consistent (quasi-static)",
 }
 
 
@@ -64,6 +66,12 @@ def _sections(result: dict) -> list[tuple[str, list[str], list[list[str]]]]:
     if sails:
         keys = list(sails[0])
         out.append(("Sails by case", keys, [[_fmt(s[k]) for k in keys] for s in sails]))
+    claims = result.get("claims")
+    if claims:
+        out.insert(0, ("Seed claims: as printed and consistent",
+                       ["claim", "source", "paper", "as printed", "consistent", "unit", "verdict"],
+                       [[c["claim"], c["source"], _fmt(c["paper"]), _fmt(c["sailopt_as_printed"]),
+                         _fmt(c["consistent_model"]), c["unit"], c["verdict"]] for c in claims]))
     solver = result.get("solver", {})
     out.append(("Solver", ["item", "value"], [[k, _fmt(v)] for k, v in solver.items()]))
     return out
@@ -139,6 +147,10 @@ def figures_for(result: dict, tables: dict) -> dict[str, bytes]:
         from .sizing_plots import sizing_figures
 
         return sizing_figures(result, tables)
+    if result.get("kind") == "seed_reproduction" and "fig4_maps" in tables:
+        from .seed_plots import seed_figures
+
+        return seed_figures(result, tables)
     return {}
 
 
@@ -153,6 +165,19 @@ def report_files(result: dict, tables: dict) -> dict[str, bytes]:
     return files
 
 
+TEXT_COLUMNS = {"case", "model", "claim", "source", "paper", "unit", "verdict", "sailopt_as_printed",
+                "consistent_model"}
+
+
+def _cell(column: str, value: str):
+    if column in TEXT_COLUMNS:
+        return value
+    try:
+        return float(value)
+    except ValueError:
+        return value
+
+
 def load_tables(result_dir: Path) -> dict:
     tables = {}
     for path in sorted(result_dir.glob("*.csv")):
@@ -160,8 +185,7 @@ def load_tables(result_dir: Path) -> dict:
             rows = list(csv.reader(fh))
         if rows:
             header = rows[0]
-            body = [[v if h == "case" else float(v) if v not in ("", "nan") else float("nan")
-                     for h, v in zip(header, r, strict=True)] for r in rows[1:]]
+            body = [[_cell(h, v) for h, v in zip(header, r, strict=True)] for r in rows[1:]]
             tables[path.stem] = (header, body)
     return tables
 

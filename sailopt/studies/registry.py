@@ -34,7 +34,7 @@ def register(kind: str):
 
 
 def runner_for(kind: str) -> Runner:
-    from . import sizing  # noqa: F401  (registers its runner)
+    from . import seed_reproduction, sizing  # noqa: F401  (they register their runners)
 
     return _RUNNERS[kind]
 

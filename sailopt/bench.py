@@ -1,0 +1,82 @@
+"""``sailopt bench``: every benchmark in one run, as JSON (and a short table on the terminal).
+
+Each benchmark measures against a baseline in the same run where one exists (a ratio), or as a rate
+where none does, and the machine it ran on is recorded. Benchmarks never assert: correctness is the
+test suite's job; speed is measured here."""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+BENCHMARKS: dict[str, Callable[[bool], dict]] = {}
+
+
+def benchmark(name: str):
+    def deco(fn):
+        BENCHMARKS[name] = fn
+        return fn
+
+    return deco
+
+
+@benchmark("simulation_real_time_factor")
+def _bench_simulation(quick: bool) -> dict:
+    from .problems.simulation_bench import simulation_real_time_factor
+
+    return simulation_real_time_factor(duration_s=60.0 if quick else 600.0)
+
+
+@benchmark("preload_qp_latency")
+def _bench_qp(quick: bool) -> dict:
+    from .problems.preload_qp import bench_preload_qp
+
+    return bench_preload_qp(n_steps=1000 if quick else 10000, seed=0)
+
+
+def machine_info() -> dict:
+    import casadi
+
+    return {"machine": platform.machine(), "processor": platform.processor() or "unknown",
+            "cpu_count": os.cpu_count(), "python": platform.python_version(),
+            "numpy": np.__version__, "casadi": casadi.__version__, "system": platform.system()}
+
+
+def run_benchmarks(names: list[str] | None = None, quick: bool = False) -> dict:
+    chosen = names or list(BENCHMARKS)
+    unknown = [n for n in chosen if n not in BENCHMARKS]
+    if unknown:
+        from .errors import StudyInputError
+
+        raise StudyInputError(f"--only: unknown benchmark(s) {', '.join(unknown)}; allowed: "
+                              f"{', '.join(BENCHMARKS)}")
+    out = {"machine": machine_info(), "quick": quick, "results": {}}
+    for name in chosen:
+        t0 = time.perf_counter()
+        try:
+            res = BENCHMARKS[name](quick)
+            res["status"] = res.get("status", "ok")
+        except Exception as exc:  # a broken benchmark is reported, the others still run
+            res = {"status": "error", "error": f"{type(exc).__name__}: {exc}"}
+        res["bench_wall_time_s"] = round(time.perf_counter() - t0, 3)
+        out["results"][name] = res
+    return out
+
+
+def format_benchmarks(report: dict) -> str:
+    lines = [f"machine: {report['machine']['machine']}, {report['machine']['cpu_count']} CPUs, "
+             f"python {report['machine']['python']}, casadi {report['machine']['casadi']}"]
+    for name, res in report["results"].items():
+        items = ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
+                          for k, v in res.items() if not isinstance(v, (dict, list)))
+        lines.append(f"{name}: {items}")
+    return "\n".join(lines)
+
+
+def to_json(report: dict) -> str:
+    return json.dumps(report, indent=2, sort_keys=True) + "\n"
