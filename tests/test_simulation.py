@@ -117,10 +117,12 @@ def test_free_decay_frequency_matches_linearised_eigenfrequency(mode):
 def test_linearised_stiffness_equals_platform_stiffness_plus_pendulum_term():
     """K = −∂w/∂δx from CasADi equals Jᵀdiag(k)J + K_geo (platform.stiffness_matrix) plus the
     gravity term −[F_g]×[r]×, is symmetric at the equilibrium (zero net moment), and at home
-    the gravity term is the inverted pendulum −m g L_s on both tilt axes."""
-    model = make_model()
+    the gravity term is the inverted pendulum −m g L_s on both tilt axes. With the sail closed
+    (u = 0) the damping is the legs' only: C = Jᵀ diag(c + F_c/v_ε) J (the friction slope
+    d(F_c tanh(L̇/v_ε))/dL̇ at L̇ = 0)."""
+    model = make_model(windage_min=0.0)
     x_eq = S.static_equilibrium(model, 0.003)
-    lin = LZ.linearize(model, x_eq, D.controls_vector(0.5, 0.003))
+    lin = LZ.linearize(model, x_eq, D.controls_vector(0.0, 0.003))
     K_ref = LZ.platform_stiffness(model, x_eq, 0.003)
     scale = np.max(np.abs(K_ref))
     np.testing.assert_allclose(lin.stiffness, K_ref, atol=1e-10 * scale)
@@ -128,9 +130,11 @@ def test_linearised_stiffness_equals_platform_stiffness_plus_pendulum_term():
     K_g = LZ.gravity_stiffness(model, np.eye(3))
     mgl = model.mass.mass_kg * GRAVITY_M_S2 * model.mass.com_height_m
     np.testing.assert_allclose(np.diag(K_g), [0, 0, 0, -mgl, -mgl, 0], atol=1e-9)
-    c = model.legs[0].damping_N_s_m
-    J = lin.damping  # C = Jᵀ diag(c) J + friction slope F_c/v_ε on the same rows
-    assert np.min(np.linalg.eigvalsh(0.5 * (J + J.T))) > 0 and c > 0
+    J = D.leg_state(model, x_eq).jacobian
+    leg = model.legs[0]
+    c_eff = leg.damping_N_s_m + leg.friction_N / leg.friction_speed_m_s
+    np.testing.assert_allclose(lin.damping, c_eff * J.T @ J, rtol=1e-12,
+                               atol=1e-12 * c_eff)
 
 
 def test_static_equilibrium_of_the_symmetric_platform_is_a_vertical_drop():

@@ -46,6 +46,7 @@ import casadi as ca
 import numpy as np
 
 from sailopt import backend as B
+from sailopt.physics.aero import AeroModel
 from sailopt.physics.body import GRAVITY_M_S2, MassProperties
 from sailopt.physics.legs import (
     LegModel,
@@ -93,7 +94,7 @@ class StationModel:
     geometry: PlatformGeometry
     legs: Sequence[LegModel]
     mass: MassProperties
-    aero: object
+    aero: AeroModel
     sail_area_m2: float
     aero_centre_height_m: float
     windage_min: float = 0.1
@@ -174,7 +175,7 @@ class Loads(NamedTuple):
 
     gravity: object
     legs: object
-    aero: object
+    aero: AeroModel
     total: object
 
 
@@ -368,7 +369,7 @@ def body_loads(model: StationModel, motion: BodyMotion, controls, wind) -> Loads
     controls = _vector("controls", controls, CONTROL_SIZE)
     weight = model.mass.mass_kg * GRAVITY_M_S2
     r = mass_centre_arm_m(model, motion.R)
-    gravity_force = B.vertcat(0.0 * r[0], 0.0 * r[0], -weight + 0.0 * r[0])
+    gravity_force = np.array([0.0, 0.0, -weight]) + 0.0 * r  # 0·r: same kind as r (np/CasADi)
     gravity = B.vertcat(gravity_force, B.cross(r, gravity_force))
     legs = _leg_state(model, motion, controls[1:7])
     leg_wrench = B.matmul(legs.jacobian.T, legs.forces_N)

@@ -39,6 +39,7 @@ from sailopt.physics.dynamics import (
     _vector,
     controls_vector,
     effective_windage,
+    motion_from_state,
     site_wind_m_s,
     state_vector,
 )
@@ -84,8 +85,6 @@ def embed_planar_state(alpha_rad: float, s) -> np.ndarray:
 def project_to_plane(alpha_rad: float, x) -> np.ndarray:
     """Planar state of a 12-state ``x`` (numpy): y = p·d̂, z = p_z, φ = atan2(n·d̂, n_z) with
     n = R ẑ, and their rates (ω's component along ẑ × d̂ for φ̇)."""
-    from sailopt.physics.dynamics import motion_from_state
-
     alpha = _check_alpha(alpha_rad)
     motion = motion_from_state(np.asarray(x, dtype=float))
     d, axis = _plane_axes(alpha)

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
+import scipy.linalg
 
 from sailopt.physics.body import GRAVITY_M_S2
 from sailopt.physics.dynamics import (
@@ -60,8 +61,6 @@ def natural_frequencies(mass, stiffness):
     """(λ ascending, f = √λ/(2π) in Hz with NaN for λ < 0, modes) of M⁻¹K. Uses the symmetric
     generalised eigenproblem when K is symmetric to 1e-9 relative, else the general one (real
     parts)."""
-    import scipy.linalg
-
     M = np.asarray(mass, dtype=float)
     K = np.asarray(stiffness, dtype=float)
     if M.shape != (6, 6) or K.shape != (6, 6):

@@ -50,6 +50,7 @@ from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
+from scipy.linalg.lapack import dposv as _dposv
 
 from ..errors import NotConvergedError
 from ..physics.legs import LegModel, leg_force_N
@@ -91,6 +92,17 @@ def _per_leg(name: str, value, *, positive=False, nonnegative=False, finite=True
     return arr
 
 
+def _scalar(name: str, value, allow_zero=False) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        v = math.nan
+    if not (math.isfinite(v) and (v > 0 or (allow_zero and v == 0))):
+        rule = ">= 0" if allow_zero else "> 0"
+        raise ValueError(f"{name} must be a finite number {rule}, got {value!r}")
+    return v
+
+
 @dataclass(frozen=True, eq=False)
 class PreloadQPConfig:
     """Fixed data of the preload QP: ``stiffness_N_m`` k (N/m), ``l_max_m`` the preload stroke
@@ -121,12 +133,9 @@ class PreloadQPConfig:
         put(self, "rate_max_m_s", _per_leg("rate_max_m_s", self.rate_max_m_s,
                                            nonnegative=True, finite=False))
         put(self, "weights", _per_leg("weights", self.weights, positive=True))
-        for name in ("dt_s", "penalty_mu", "singular_condition_limit"):
-            v = getattr(self, name)
-            if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
-                raise ValueError(f"PreloadQPConfig.{name} must be a finite number > 0, got {v!r}")
-        if not (isinstance(self.smoothing, int | float) and 0 <= self.smoothing < math.inf):
-            raise ValueError(f"PreloadQPConfig.smoothing must be >= 0, got {self.smoothing!r}")
+        for name in ("dt_s", "penalty_mu", "singular_condition_limit", "smoothing"):
+            put(self, name, _scalar(f"PreloadQPConfig.{name}", getattr(self, name),
+                                    allow_zero=name == "smoothing"))
         names = tuple(self.prescribed)
         allowed = WRENCH_COMPONENTS + (WORK_COMPONENT,)
         if not names or len(set(names)) != len(names) or len(names) > 5 or any(
@@ -154,8 +163,10 @@ class PreloadQPData:
     ``sched_weight`` and ``smooth_weight`` (6,) are w k / h_max and ε / h_max (h = their sum is
     the Hessian diagonal); ``x_sched``, ``x_prev`` (6,) schedule and previous preload; ``A``
     (m, 6) unit-norm rows, ``b`` (m,); ``lower``, ``upper`` (6,) the box; ``row_scale`` (m,)
-    turns a row residual back into its component's unit (N, N·m or J): r_phys = r·row_scale·L_s
-    ... precisely A_phys = A·row_scale[:, None] / L_s. ``status`` "ok" or "singular_pose"."""
+    turns a row residual A x − b back into its component's unit (N, N·m or J):
+    A_phys l − b_phys = (A x − b)·row_scale. ``condition_number`` κ of the homogenised J;
+    ``status`` "ok" or "singular_pose" (then ``message`` says why); ``rating_relaxed_legs``
+    legs whose force rating could not be met inside their stroke and rate limits."""
 
     config: PreloadQPConfig
     sched_weight: np.ndarray
@@ -328,8 +339,8 @@ def build_preload_qp(config: PreloadQPConfig, geom: PlatformGeometry, p_m, R, f0
     A_phys, b_phys = _equality_rows(config, J, f0, float(alpha_rad), tg, dl, shift)
     norms = np.linalg.norm(A_phys, axis=1)
     safe = np.where(norms > 0, norms, 1.0)
-    A = A_phys * (Ls / safe)[:, None]
-    b = b_phys / safe
+    A = A_phys / safe[:, None]
+    b = b_phys / (safe * Ls)
     lo, hi, relaxed = _box(config, f0, l_prev)
     wk = config.weights * config.stiffness_N_m
     h_max = float(np.max(wk + config.smoothing_N_m))
@@ -346,7 +357,7 @@ def build_preload_qp(config: PreloadQPConfig, geom: PlatformGeometry, p_m, R, f0
                        f"{config.prescribed} is rank-deficient (σ_min/σ_max = "
                        f"{(s[-1] / s[0]) if s[0] > 0 else 0.0:.2g})")
     return PreloadQPData(config, wk / h_max, np.full(6, config.smoothing_N_m / h_max),
-                         l_sched / Ls, l_prev / Ls, A, b, lo / Ls, hi / Ls, safe / Ls, f0, Ls,
+                         l_sched / Ls, l_prev / Ls, A, b, lo / Ls, hi / Ls, safe * Ls, f0, Ls,
                          kappa, status, message, relaxed)
 
 
@@ -383,13 +394,14 @@ def kkt_residual(data: PreloadQPData, result: PreloadQPResult) -> KKTResidual:
 def _result(data, x, status, y, nu_lo, nu_hi, iterations, solver, active, message=""):
     l = x * data.length_scale_m
     forces = data.f0_N - data.config.stiffness_N_m * l
-    eq_res = (data.A @ x - data.b) * data.row_scale * data.length_scale_m
-    partial = PreloadQPResult(l, forces, active, status, status == OPTIMAL and not
-                              data.rating_relaxed_legs, eq_res, KKTResidual(0, 0, 0, 0),
-                              iterations, y, nu_lo, nu_hi, solver, message)
-    kkt = kkt_residual(data, partial) if status != SINGULAR else kkt_residual(data, partial)
-    return PreloadQPResult(l, forces, active, status, partial.feasible, eq_res, kkt, iterations,
-                           y, nu_lo, nu_hi, solver, message)
+    eq_res = (data.A @ x - data.b) * data.row_scale
+    feasible = status == OPTIMAL and not data.rating_relaxed_legs
+    unchecked = PreloadQPResult(l, forces, active, status, feasible, eq_res,
+                                KKTResidual(0.0, 0.0, 0.0, 0.0), iterations, y, nu_lo, nu_hi,
+                                solver, message)
+    return PreloadQPResult(l, forces, active, status, feasible, eq_res,
+                           kkt_residual(data, unchecked), iterations, y, nu_lo, nu_hi, solver,
+                           message)
 
 
 def _singular_result(data: PreloadQPData, solver: str) -> PreloadQPResult:
@@ -485,144 +497,149 @@ class PreloadQPCvxpy:
 class _DualActiveSet:
     """min ½ xᵀGx + aᵀx s.t. E x = e, lo ≤ x ≤ hi (n = 6) by Goldfarb & Idnani (1983).
 
-    Inequality j < 6 is x_j ≥ lo_j (normal +e_j), j ≥ 6 is x_{j−6} ≤ hi_{j−6} (normal −e_{j−6}).
-    Every working-set step solves the KKT system [G Cᵀ; C 0] (size ≤ 12) with numpy; stationarity
-    is kept as G x + a = Eᵀλ_E + Σ u_j n_j, u ≥ 0. Infeasibility: a violated constraint that no
-    primal step can reach and no dual step can free (t1 = t2 = ∞)."""
-
-    n = 6
+    Two shapes occur: G diagonal with equality rows (the QP) and G dense without (the
+    least-violation QP). Bounds are the only inequalities, so a working set is a set of legs
+    held at one of their bounds; every system is solved in reduced form on the free legs, an
+    SPD system of size m (diagonal G) or |free| (dense G) by LAPACK dposv. Stationarity is kept
+    as G x + a = Eᵀλ + Σ u_j n_j with n_j = ±e_j (+ lower, − upper) and u ≥ 0. Infeasible: a
+    violated bound that no primal step can reach and no dual step can free (t1 = t2 = ∞)."""
 
     def __init__(self, max_iter: int = 60):
         self.max_iter = max_iter
-        self._K = np.zeros((18, 18))
-        self._rhs = np.zeros(18)
 
-    def _kkt(self, G, E, W):
-        n, m, q = self.n, E.shape[0], len(W)
-        size = n + m + q
-        K = self._K[:size, :size]
-        K[:] = 0.0
-        K[:n, :n] = G
-        K[:n, n:n + m] = E.T
-        K[n:n + m, :n] = E
-        for c, j in enumerate(W):
-            i, s = (j, 1.0) if j < 6 else (j - 6, -1.0)
-            K[i, n + m + c] = s
-            K[n + m + c, i] = s
-        return K
+    def _point(self, x, act, sgn):
+        """Minimiser with the active legs fixed at their bounds (x[act] already set): fills
+        x[free] and returns (λ_E, per-leg gradient G x + a − Eᵀλ) or None when singular."""
+        free = ~act
+        a, E = self.a, self.E
+        if self.dense:
+            G = self.G
+            Gf = G[free][:, free]
+            if Gf.size:
+                _, xf, info = _dposv(Gf, -a[free] - G[free][:, act] @ x[act])
+                if info:
+                    return None
+                x[free] = xf
+            return self._no_lam, G @ x + a
+        d = self.d
+        Ef, df = E[:, free], d[free]
+        _, lam, info = _dposv((Ef * df) @ Ef.T, self.e - E[:, act] @ x[act] + Ef @ (df * a[free]))
+        if info:
+            return None
+        x[free] = df * (Ef.T @ lam - a[free])
+        return lam, self.h * x + a - E.T @ lam
 
-    def _point(self, G, a, E, e, lo, hi, W):
-        """Minimiser over the working set W (as equalities) and its multipliers (λ_E, u_W)."""
-        n, m = self.n, E.shape[0]
-        K = self._kkt(G, E, W)
-        rhs = self._rhs[:K.shape[0]]
-        rhs[:n] = -a
-        rhs[n:n + m] = e
-        for c, j in enumerate(W):
-            rhs[n + m + c] = lo[j] if j < 6 else -hi[j - 6]
-        sol = np.linalg.solve(K, rhs)
-        return sol[:n].copy(), -sol[n:n + m], -sol[n + m:]
+    def _direction(self, act, q, s_q):
+        """Primal step z and dual steps (r_E, r per leg) for adding bound ±e_q: the solution of
+        [G Cᵀ; C 0][z; r] = [s_q e_q; 0] in reduced form (z = 0 on the active legs)."""
+        free = ~act
+        z = np.zeros(6)
+        n_q = np.zeros(6)
+        n_q[q] = s_q
+        if self.dense:
+            G = self.G
+            _, zf, info = _dposv(G[free][:, free], n_q[free])
+            z[free] = zf if not info else 0.0
+            return z, self._no_lam, -(G @ z)
+        E, d = self.E, self.d
+        if int(free.sum()) <= E.shape[0]:  # working set spans R⁶: n_q is dependent
+            rE = np.linalg.lstsq(E[:, free].T, n_q[free], rcond=None)[0]
+            return z, rE, -(E.T @ rE)
+        Ef, df = E[:, free], d[free]
+        _, rE, info = _dposv((Ef * df) @ Ef.T, Ef @ (df * n_q[free]))
+        if info:
+            return z, np.zeros(E.shape[0]), np.zeros(6)
+        z[free] = df * (n_q[free] - Ef.T @ rE)
+        return z, rE, n_q - E.T @ rE
 
-    def solve(self, G, a, E, e, lo, hi, warm: Sequence[int], tol: float = 1e-12):
-        """(x, λ_E, u (12,), working set, iterations, feasible)."""
-        n, m = self.n, E.shape[0]
-        W = self._clean(list(warm), lo, hi)
+    def solve(self, G, a, E, e, lo, hi, warm: Sequence[tuple[int, float]], tol: float = 1e-12):
+        """(x, λ_E, u (6,), sgn (6,): +1 lower / −1 upper / 0 free, iterations, feasible).
+        ``G`` is the Hessian diagonal (6,) when E has rows, a dense (6, 6) SPD matrix when not;
+        ``warm`` (leg, sign) pairs of a previous working set."""
+        self.dense = G.ndim == 2
+        if self.dense:
+            self.G = G
+        else:
+            self.h, self.d = G, 1.0 / G
+        self.a, self.E, self.e = a, E, e
+        self._no_lam = np.zeros(0)
+        act = np.zeros(6, dtype=bool)
+        sgn = np.zeros(6)
+        for leg, s in warm:
+            act[leg], sgn[leg] = True, s
+        x = np.where(sgn > 0, lo, hi)
         iters = 0
-        while True:  # warm start: drop constraints whose multipliers are negative
-            try:
-                x, lam, uW = self._point(G, a, E, e, lo, hi, W)
-            except np.linalg.LinAlgError:
-                W = []
-                x, lam, uW = self._point(G, a, E, e, lo, hi, W)
+        while True:  # a valid start: the working-set minimiser with all multipliers ≥ 0
             iters += 1
-            if not W or np.all(uW >= 0.0):
+            out = self._point(x, act, sgn)
+            if out is None:
+                act[:], sgn[:] = False, 0.0
+                continue
+            lam, grad = out
+            u = np.where(act, sgn * grad, 0.0)
+            if not (u < 0.0).any():
                 break
-            W = [j for j, u in zip(W, uW, strict=True) if u >= 0.0]
-        u = list(uW)
-        feasible = True
+            act &= u >= 0.0
+            sgn[~act] = 0.0
+        n_start, feasible = iters, True
         while iters < self.max_iter:
-            slack = np.concatenate([x - lo, hi - x])
-            slack[W] = np.inf
-            p = int(np.argmin(slack))
-            s_p = float(slack[p])
-            if s_p >= -tol:
+            s_lo, s_hi = x - lo, hi - x
+            s_lo[act] = np.inf
+            s_hi[act] = np.inf
+            q_lo, q_hi = int(s_lo.argmin()), int(s_hi.argmin())
+            q, s_q, slack = (q_lo, 1.0, s_lo[q_lo]) if s_lo[q_lo] <= s_hi[q_hi] else \
+                (q_hi, -1.0, s_hi[q_hi])
+            if slack >= -tol:
                 break
-            leg, sign = (p, 1.0) if p < 6 else (p - 6, -1.0)
-            u_p = 0.0
-            while True:
+            u_q = 0.0
+            while iters < self.max_iter:
                 iters += 1
-                if m + len(W) >= n:
-                    z = np.zeros(n)
-                    C = np.vstack([E] + [self._normal(j) for j in W]) if W else E
-                    r = np.linalg.solve(C.T, sign * np.eye(n)[leg])
-                else:
-                    K = self._kkt(G, E, W)
-                    rhs = self._rhs[:K.shape[0]]
-                    rhs[:] = 0.0
-                    rhs[leg] = sign
-                    sol = np.linalg.solve(K, rhs)
-                    z, r = sol[:n], sol[n:]
-                zn = sign * z[leg]
-                rW = r[m:]
-                t1, k = math.inf, -1
-                for c in range(len(W)):
-                    if rW[c] > 1e-14 and u[c] / rW[c] < t1:
-                        t1, k = u[c] / rW[c], c
-                t2 = -s_p / zn if zn > 1e-12 else math.inf
+                z, rE, r = self._direction(act, q, s_q)
+                r = s_q * 0.0 + np.where(act, sgn * r, 0.0)
+                zn = s_q * z[q]
+                ratios = np.where(act & (r > 1e-14), u / np.where(r > 1e-14, r, 1.0), np.inf)
+                k = int(ratios.argmin())
+                t1 = float(ratios[k])
+                t2 = -slack / zn if zn > 1e-12 else math.inf
                 t = min(t1, t2)
                 if t == math.inf:
                     feasible = False
                     break
-                lam = lam - t * r[:m]
-                u = [uc - t * rc for uc, rc in zip(u, rW, strict=True)]
-                u_p += t
+                lam = lam - t * rE
+                u = u - t * r
+                u_q += t
                 if t2 < math.inf:
                     x = x + t * z
-                    s_p += t * zn
+                    slack += t * zn
                 if t == t2:
-                    W.append(p)
-                    u.append(u_p)
+                    act[q], sgn[q], u[q] = True, s_q, u_q
+                    x[q] = lo[q] if s_q > 0 else hi[q]
                     break
-                del W[k], u[k]
+                act[k], sgn[k], u[k] = False, 0.0, 0.0
             if not feasible:
                 break
-        x, lam, uW = self._point(G, a, E, e, lo, hi, W)
-        u_full = np.zeros(12)
-        u_full[W] = uW
-        return x, lam, u_full, W, iters, feasible
-
-    @staticmethod
-    def _normal(j):
-        v = np.zeros(6)
-        v[j if j < 6 else j - 6] = 1.0 if j < 6 else -1.0
-        return v
-
-    @staticmethod
-    def _clean(W, lo, hi):
-        """Drop duplicates and the second bound of a leg (their normals are dependent)."""
-        seen, out = set(), []
-        for j in W:
-            leg = j % 6
-            if 0 <= j < 12 and leg not in seen:
-                seen.add(leg)
-                out.append(j)
-        return out[:6]
+        if iters > n_start:  # one exact re-solve of the final working set
+            x[act] = np.where(sgn > 0, lo, hi)[act]
+            out = self._point(x, act, sgn)
+            if out is not None:
+                lam, grad = out
+                u = np.where(act, sgn * grad, 0.0)
+        return x, lam, u, sgn, iters, feasible
 
 
 class PreloadQPFast:
-    """Control-loop path: exact finite dual active-set solves (numpy, no cvxpy) of the same
-    normalised problem, warm-started from the previous step's active set (one per problem
-    kind), ending with a re-solve of the final KKT system."""
+    """Control-loop path: exact finite dual active-set solves (numpy + LAPACK dposv, no cvxpy)
+    of the same normalised problem, warm-started from the previous step's working set (one per
+    problem kind), ending with a re-solve of the final reduced KKT system."""
 
     def __init__(self, config: PreloadQPConfig, max_iter: int = 60):
         self.config = config
         self._gi = _DualActiveSet(max_iter)
-        self._warm_eq: list[int] = []
-        self._warm_lv: list[int] = []
-        m = len(config.prescribed)
+        self._warm_eq: list[tuple[int, float]] = []
+        self._warm_lv: list[tuple[int, float]] = []
         self._no_rows = np.zeros((0, 6))
         self._no_rhs = np.zeros(0)
-        self._m = m
+        self._m = len(config.prescribed)
 
     def reset(self) -> None:
         """Forget the warm start."""
@@ -631,27 +648,28 @@ class PreloadQPFast:
     def solve(self, data: PreloadQPData) -> PreloadQPResult:
         if data.status == SINGULAR:
             return _singular_result(data, "fast-active-set")
-        h = data.hessian_diag
-        G = np.diag(h)
-        a = data.linear
-        x, lam, u, W, iters, ok = self._gi.solve(G, a, data.A, data.b, data.lower, data.upper,
-                                                 self._warm_eq)
+        h = data.sched_weight + data.smooth_weight
+        a = -(data.sched_weight * data.x_sched + data.smooth_weight * data.x_prev)
+        x, lam, u, sgn, iters, ok = self._gi.solve(h, a, data.A, data.b, data.lower,
+                                                   data.upper, self._warm_eq)
         status = OPTIMAL
-        y = -lam
         if ok:
-            self._warm_eq = list(W)
+            y = -lam
+            self._warm_eq = [(i, sgn[i]) for i in range(6) if sgn[i]]
         else:
             status = INFEASIBLE
-            G = G + data.mu * (data.A.T @ data.A)
+            G = np.diag(h) + data.mu * (data.A.T @ data.A)
             a = a - data.mu * (data.A.T @ data.b)
-            x, _, u, W, more, _ = self._gi.solve(G, a, self._no_rows, self._no_rhs, data.lower,
-                                                 data.upper, self._warm_lv)
+            x, _, u, sgn, more, _ = self._gi.solve(G, a, self._no_rows, self._no_rhs,
+                                                   data.lower, data.upper, self._warm_lv)
             iters += more
-            self._warm_lv = list(W)
+            self._warm_lv = [(i, sgn[i]) for i in range(6) if sgn[i]]
             y = np.zeros(self._m)
-        active = tuple(sorted((j % 6, "lower" if j < 6 else "upper") for j in W))
-        return _result(data, x, status, y, u[:6].copy(), u[6:].copy(), iters,
-                       "fast-active-set", active, _messages(data, status))
+        active = tuple((i, "lower" if sgn[i] > 0 else "upper") for i in range(6) if sgn[i])
+        nu_lo = np.where(sgn > 0, u, 0.0)
+        nu_hi = np.where(sgn < 0, u, 0.0)
+        return _result(data, x, status, y, nu_lo, nu_hi, iters, "fast-active-set", active,
+                       _messages(data, status))
 
 
 # --- benchmark -------------------------------------------------------------------------------------

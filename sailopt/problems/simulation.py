@@ -33,6 +33,7 @@ from sailopt.physics.dynamics import (
     STATE_SIZE,
     BodyMotion,
     StationModel,
+    aero_centre_arm_m,
     aerodynamic_load,
     body_loads,
     controls_vector,
@@ -64,8 +65,7 @@ def constant_windage_law(windage: float) -> WindageLaw:
 
 def downwind_speed_m_s(model: StationModel, motion: BodyMotion, wind):
     """v_dw = v_ac · d̂(α) (m/s): downwind speed of the aerodynamic centre."""
-    arm = model.aero_centre_height_m * motion.R[:, 2]
-    v_ac = motion.v_m_s + B.cross(motion.omega_rad_s, arm)
+    v_ac = motion.v_m_s + B.cross(motion.omega_rad_s, aero_centre_arm_m(model, motion.R))
     return B.dot(v_ac, downwind_unit_vector(wind[1]))
 
 
@@ -86,6 +86,10 @@ def in_phase_windage_law(width_m_s: float = 0.05) -> WindageLaw:
 @dataclass(frozen=True)
 class SimulationResult:
     """Sampled trajectory on t_k = k·dt (arrays with N + 1 rows; per-leg arrays N + 1 × 6).
+
+    ``windage`` is the exposed fraction after the control law and the high-wind fold; ``state``
+    the 12-state of :mod:`sailopt.physics.dynamics`; ``tilt_rad`` the angle between the mast
+    axis and the vertical.
 
     Powers and energies as in :mod:`sailopt.physics.dynamics`; ``*_work_J`` are the running
     integrals of the powers from the integrator (RK4 stages or CVODES), the preload power uses
@@ -160,9 +164,9 @@ def _series(name: str, value, n_samples: int, width: int | None = None) -> np.nd
     elif arr.ndim == 0:
         arr = np.full(target, float(arr))
     if arr.shape != target or not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be a finite scalar{'' if width is None else f', {width} values'}"
-                         f" or an array of shape {target} (one row per sample), got shape "
-                         f"{np.shape(value)}")
+        single = "a scalar" if width is None else f"a scalar or {width} values"
+        raise ValueError(f"{name} must be finite: {single} or an array of shape {target} (one row "
+                         f"per sample), got shape {np.shape(value)}")
     return np.array(arr)
 
 
@@ -236,6 +240,10 @@ class StationSimulator:
         xa0 = np.concatenate([x0, np.zeros(_N_WORK)])
         traj = self._accumulator(method, n)(xa0, inputs.T, ca.DM.ones(1, n) * step_s)
         xa = np.hstack([xa0[:, None], np.asarray(traj)])  # (12 + 5) × (N + 1)
+        if not np.all(np.isfinite(xa)):
+            first = int(np.argmax(~np.all(np.isfinite(xa), axis=0)))
+            raise NotConvergedError("simulation", f"non-finite state at step {first}",
+                                    f"step_s = {step_s} may be too large for the stiffest mode")
         lc_rate = np.diff(lc, axis=0) / step_s
         lc_rate = np.vstack([lc_rate, lc_rate[-1:]])
         outs = self.outputs.map(n + 1)(xa[:STATE_SIZE], lc.T, lc_rate.T, samples[:, :2].T)
