@@ -7,6 +7,7 @@ from typing import Annotated, Literal
 from pydantic import Field
 
 from .base import Fraction, Name, Positive, Strict
+from .simulate import SimulateStudyFields
 from .site import SiteConfig
 from .station import AeroConfig, PlatformConfig, SailConfig, WorkingBodyConfig
 
@@ -100,7 +101,14 @@ class SeedReproductionStudy(StudyCommon):
     platform: PlatformConfig = PlatformConfig()
 
 
+class SimulateStudy(StudyCommon, SimulateStudyFields):
+    """Time-domain simulation of one station with the consistent 3-D model."""
+
+    kind: Literal["simulate"]
+
+
 STUDY_KINDS: dict[str, type[StudyCommon]] = {
+    "simulate": SimulateStudy,
     "sizing": SizingStudy,
     "seed_reproduction": SeedReproductionStudy,
 }

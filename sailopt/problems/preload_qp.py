@@ -47,6 +47,7 @@ import math
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import NamedTuple
 
 import numpy as np
@@ -185,12 +186,14 @@ class PreloadQPData:
     message: str = ""
     rating_relaxed_legs: tuple[int, ...] = ()
 
-    @property
+    @cached_property
     def hessian_diag(self) -> np.ndarray:
+        """h (6,): the diagonal of the normalised Hessian."""
         return self.sched_weight + self.smooth_weight
 
-    @property
+    @cached_property
     def linear(self) -> np.ndarray:
+        """g (6,): the linear term of the normalised objective."""
         return -(self.sched_weight * self.x_sched + self.smooth_weight * self.x_prev)
 
     @property
@@ -218,9 +221,10 @@ class KKTResidual(NamedTuple):
 class PreloadQPResult:
     """``l_m`` (6, m) preloads, ``forces_N`` (6, N) f0 − K l, ``active_set`` ((leg, "lower" |
     "upper"), ...), ``status``, ``feasible`` (optimal and no rating relaxed),
-    ``equality_residual`` (m,) A l − b in the components' units (N, N·m, J), ``kkt``,
-    ``iterations``, multipliers ``y`` (m,) and ``nu_lower``/``nu_upper`` (6,) of the
-    normalised problem, ``solver`` and ``message``."""
+    ``equality_residual`` (m,) A l − b in the components' units (N, N·m, J), ``iterations``,
+    multipliers ``y`` (m,) and ``nu_lower``/``nu_upper`` (6,) of the normalised problem,
+    ``solver``, ``message``, and ``kkt`` (:class:`KKTResidual`, computed on first access so
+    that the control loop pays for it only when it asks)."""
 
     l_m: np.ndarray
     forces_N: np.ndarray
@@ -228,13 +232,17 @@ class PreloadQPResult:
     status: str
     feasible: bool
     equality_residual: np.ndarray
-    kkt: KKTResidual
     iterations: int
     y: np.ndarray
     nu_lower: np.ndarray
     nu_upper: np.ndarray
     solver: str
-    message: str = ""
+    message: str
+    data: PreloadQPData = field(repr=False)
+
+    @cached_property
+    def kkt(self) -> KKTResidual:
+        return kkt_residual(self.data, self)
 
 
 # --- building the data ------------------------------------------------------------------------
@@ -364,44 +372,38 @@ def build_preload_qp(config: PreloadQPConfig, geom: PlatformGeometry, p_m, R, f0
 # --- checking a result --------------------------------------------------------------------------
 
 
-def _gradient(data: PreloadQPData, x, status):
-    g = data.hessian_diag * x + data.linear
-    if status == INFEASIBLE:
-        g = g + data.mu * (data.A.T @ (data.A @ x - data.b))
-    return g
+def _kkt(data: PreloadQPData, x, status, y, nu_lo, nu_hi, row_res) -> KKTResidual:
+    if status == SINGULAR:
+        nan = float("nan")
+        return KKTResidual(nan, nan, nan, nan)
+    grad = data.hessian_diag * x + data.linear - nu_lo + nu_hi
+    s_lo, s_hi = x - data.lower, data.upper - x
+    primal = max(0.0, -float(s_lo.min()), -float(s_hi.min()))
+    if status == OPTIMAL:
+        grad += data.A.T @ y
+        primal = max(primal, float(np.abs(row_res).max()))
+    else:
+        grad += data.mu * (data.A.T @ row_res)
+    dual = max(0.0, -float(nu_lo.min()), -float(nu_hi.min()))
+    comp = max(float(np.abs(nu_lo * s_lo).max()), float(np.abs(nu_hi * s_hi).max()))
+    return KKTResidual(float(np.abs(grad).max()), primal, dual, comp)
 
 
 def kkt_residual(data: PreloadQPData, result: PreloadQPResult) -> KKTResidual:
     """KKT residuals of ``result`` for ``data`` (normalised units, see :class:`KKTResidual`):
     of the equality-constrained QP when the status is optimal, of the least-violation QP
-    (no equality rows, μ-penalty in the gradient) when it is infeasible."""
-    if result.status == SINGULAR:
-        nan = float("nan")
-        return KKTResidual(nan, nan, nan, nan)
+    (no equality rows, μ-penalty in the gradient) when it is infeasible; NaN when singular."""
     x = result.l_m / data.length_scale_m
-    grad = _gradient(data, x, result.status) - result.nu_lower + result.nu_upper
-    box = max(float(np.max(data.lower - x)), float(np.max(x - data.upper)), 0.0)
-    primal = box
-    if result.status == OPTIMAL:
-        grad = grad + data.A.T @ result.y
-        primal = max(primal, float(np.max(np.abs(data.A @ x - data.b))))
-    dual = max(0.0, -float(np.min(result.nu_lower)), -float(np.min(result.nu_upper)))
-    comp = max(float(np.max(np.abs(result.nu_lower * (x - data.lower)))),
-               float(np.max(np.abs(result.nu_upper * (data.upper - x)))))
-    return KKTResidual(float(np.max(np.abs(grad))), primal, dual, comp)
+    return _kkt(data, x, result.status, result.y, result.nu_lower, result.nu_upper,
+                data.A @ x - data.b)
 
 
 def _result(data, x, status, y, nu_lo, nu_hi, iterations, solver, active, message=""):
     l = x * data.length_scale_m
-    forces = data.f0_N - data.config.stiffness_N_m * l
-    eq_res = (data.A @ x - data.b) * data.row_scale
-    feasible = status == OPTIMAL and not data.rating_relaxed_legs
-    unchecked = PreloadQPResult(l, forces, active, status, feasible, eq_res,
-                                KKTResidual(0.0, 0.0, 0.0, 0.0), iterations, y, nu_lo, nu_hi,
-                                solver, message)
-    return PreloadQPResult(l, forces, active, status, feasible, eq_res,
-                           kkt_residual(data, unchecked), iterations, y, nu_lo, nu_hi, solver,
-                           message)
+    return PreloadQPResult(l, data.f0_N - data.config.stiffness_N_m * l, active, status,
+                           status == OPTIMAL and not data.rating_relaxed_legs,
+                           (data.A @ x - data.b) * data.row_scale, iterations, y, nu_lo, nu_hi,
+                           solver, message, data)
 
 
 def _singular_result(data: PreloadQPData, solver: str) -> PreloadQPResult:
@@ -521,13 +523,14 @@ class _DualActiveSet:
                     return None
                 x[free] = xf
             return self._no_lam, G @ x + a
-        d = self.d
-        Ef, df = E[:, free], d[free]
-        _, lam, info = _dposv((Ef * df) @ Ef.T, self.e - E[:, act] @ x[act] + Ef @ (df * a[free]))
+        w = self.d * free
+        Ew = E * w
+        _, lam, info = _dposv(Ew @ E.T, self.e - E @ (x * act) + Ew @ a)
         if info:
             return None
-        x[free] = df * (Ef.T @ lam - a[free])
-        return lam, self.h * x + a - E.T @ lam
+        ETl = E.T @ lam
+        x[free] = (w * (ETl - a))[free]
+        return lam, self.h * x + a - ETl
 
     def _direction(self, act, q, s_q):
         """Primal step z and dual steps (r_E, r per leg) for adding bound ±e_q: the solution of
@@ -552,10 +555,10 @@ class _DualActiveSet:
         z[free] = df * (n_q[free] - Ef.T @ rE)
         return z, rE, n_q - E.T @ rE
 
-    def solve(self, G, a, E, e, lo, hi, warm: Sequence[tuple[int, float]], tol: float = 1e-12):
+    def solve(self, G, a, E, e, lo, hi, warm: np.ndarray, tol: float = 1e-12):
         """(x, λ_E, u (6,), sgn (6,): +1 lower / −1 upper / 0 free, iterations, feasible).
         ``G`` is the Hessian diagonal (6,) when E has rows, a dense (6, 6) SPD matrix when not;
-        ``warm`` (leg, sign) pairs of a previous working set."""
+        ``warm`` the sgn array of a previous working set."""
         self.dense = G.ndim == 2
         if self.dense:
             self.G = G
@@ -563,16 +566,16 @@ class _DualActiveSet:
             self.h, self.d = G, 1.0 / G
         self.a, self.E, self.e = a, E, e
         self._no_lam = np.zeros(0)
-        act = np.zeros(6, dtype=bool)
-        sgn = np.zeros(6)
-        for leg, s in warm:
-            act[leg], sgn[leg] = True, s
+        sgn = warm.copy()
+        act = sgn != 0.0
         x = np.where(sgn > 0, lo, hi)
         iters = 0
         while True:  # a valid start: the working-set minimiser with all multipliers ≥ 0
             iters += 1
             out = self._point(x, act, sgn)
             if out is None:
+                if not act.any():  # E itself rank-deficient: cannot happen after the builder
+                    return x, np.zeros(E.shape[0]), np.zeros(6), sgn, iters, False
                 act[:], sgn[:] = False, 0.0
                 continue
             lam, grad = out
@@ -584,6 +587,8 @@ class _DualActiveSet:
         n_start, feasible = iters, True
         while iters < self.max_iter:
             s_lo, s_hi = x - lo, hi - x
+            if iters == n_start and s_lo.min() >= -tol and s_hi.min() >= -tol:
+                break  # the warm start is already optimal
             s_lo[act] = np.inf
             s_hi[act] = np.inf
             q_lo, q_hi = int(s_lo.argmin()), int(s_hi.argmin())
@@ -595,7 +600,7 @@ class _DualActiveSet:
             while iters < self.max_iter:
                 iters += 1
                 z, rE, r = self._direction(act, q, s_q)
-                r = s_q * 0.0 + np.where(act, sgn * r, 0.0)
+                r = np.where(act, sgn * r, 0.0)
                 zn = s_q * z[q]
                 ratios = np.where(act & (r > 1e-14), u / np.where(r > 1e-14, r, 1.0), np.inf)
                 k = int(ratios.argmin())
@@ -635,27 +640,26 @@ class PreloadQPFast:
     def __init__(self, config: PreloadQPConfig, max_iter: int = 60):
         self.config = config
         self._gi = _DualActiveSet(max_iter)
-        self._warm_eq: list[tuple[int, float]] = []
-        self._warm_lv: list[tuple[int, float]] = []
+        self._warm_eq = np.zeros(6)
+        self._warm_lv = np.zeros(6)
         self._no_rows = np.zeros((0, 6))
         self._no_rhs = np.zeros(0)
         self._m = len(config.prescribed)
 
     def reset(self) -> None:
         """Forget the warm start."""
-        self._warm_eq, self._warm_lv = [], []
+        self._warm_eq, self._warm_lv = np.zeros(6), np.zeros(6)
 
     def solve(self, data: PreloadQPData) -> PreloadQPResult:
         if data.status == SINGULAR:
             return _singular_result(data, "fast-active-set")
-        h = data.sched_weight + data.smooth_weight
-        a = -(data.sched_weight * data.x_sched + data.smooth_weight * data.x_prev)
+        h, a = data.hessian_diag, data.linear
         x, lam, u, sgn, iters, ok = self._gi.solve(h, a, data.A, data.b, data.lower,
                                                    data.upper, self._warm_eq)
         status = OPTIMAL
         if ok:
             y = -lam
-            self._warm_eq = [(i, sgn[i]) for i in range(6) if sgn[i]]
+            self._warm_eq = sgn
         else:
             status = INFEASIBLE
             G = np.diag(h) + data.mu * (data.A.T @ data.A)
@@ -663,7 +667,7 @@ class PreloadQPFast:
             x, _, u, sgn, more, _ = self._gi.solve(G, a, self._no_rows, self._no_rhs,
                                                    data.lower, data.upper, self._warm_lv)
             iters += more
-            self._warm_lv = [(i, sgn[i]) for i in range(6) if sgn[i]]
+            self._warm_lv = sgn
             y = np.zeros(self._m)
         active = tuple((i, "lower" if sgn[i] > 0 else "upper") for i in range(6) if sgn[i])
         nu_lo = np.where(sgn > 0, u, 0.0)
@@ -736,37 +740,42 @@ def bench_sequence(n_steps: int = 10000, seed: int = 0) -> tuple[PreloadQPConfig
 
 
 def bench_preload_qp(n_steps: int = 10000, seed: int = 0) -> dict:
-    """Latency of both paths on the same :func:`bench_sequence` (each step's l_prev is the fast
-    path's previous answer, fed to both). Returns a dict: n_steps, build/fast/cvxpy median and
-    99th percentile per solve (µs; building the data is timed apart), max disagreement |Δl|
-    (m), fraction of steps feasible, max KKT residual of the fast path."""
+    """Latency of both paths on the same :func:`bench_sequence`. Pass 1 builds each step's data
+    (timed apart) with l_prev the fast path's previous answer; passes 2 and 3 time a fresh
+    fast solver and the cvxpy solver over that same list of data, so neither path's timing
+    disturbs the other's caches. Returns a dict: n_steps; build/fast/cvxpy median and 99th
+    percentile per call (µs); max disagreement |Δl| (m) between the paths; the fraction of
+    steps solved "optimal"; the max KKT residual of the fast path; whether the two paths'
+    statuses agree on every step."""
     cfg, steps = bench_sequence(n_steps, seed)
-    fast, ref = PreloadQPFast(cfg), PreloadQPCvxpy(cfg)
-    l_prev = np.zeros(6) + 0.05
-    t_build, t_fast, t_ref = [], [], []
-    worst, n_ok, kkt_max = 0.0, 0, 0.0
+    first = PreloadQPFast(cfg)
+    l_prev = np.full(6, 0.05)
+    t_build, datas = [], []
     for geom, p, R, f0, alpha, sched, M_ref in steps:
         t0 = time.perf_counter()
         data = build_preload_qp(cfg, geom, p, R, f0, alpha, sched, l_prev, M_ref)
-        t1 = time.perf_counter()
-        a = fast.solve(data)
-        t2 = time.perf_counter()
-        b = ref.solve(data)
-        t3 = time.perf_counter()
-        t_build.append(t1 - t0)
-        t_fast.append(t2 - t1)
-        t_ref.append(t3 - t2)
-        worst = max(worst, float(np.max(np.abs(a.l_m - b.l_m))))
-        n_ok += a.status == OPTIMAL
-        kkt_max = max(kkt_max, a.kkt.max)
-        l_prev = np.clip(a.l_m, 0.0, cfg.l_max_m)
-
-    def stats(ts):
-        us = 1e6 * np.asarray(ts)
-        return float(np.median(us)), float(np.percentile(us, 99))
-
-    out = {"n_steps": len(steps), "max_disagreement_m": worst,
-           "feasible_fraction": n_ok / len(steps), "fast_max_kkt_residual": kkt_max}
-    for name, ts in (("build", t_build), ("fast", t_fast), ("cvxpy", t_ref)):
-        out[f"{name}_median_us"], out[f"{name}_p99_us"] = stats(ts)
+        t_build.append(time.perf_counter() - t0)
+        datas.append(data)
+        l_prev = np.clip(first.solve(data).l_m, 0.0, cfg.l_max_m)
+    timings, results = {}, {}
+    for name, solver in (("fast", PreloadQPFast(cfg)), ("cvxpy", PreloadQPCvxpy(cfg))):
+        ts, rs = [], []
+        for data in datas:
+            t0 = time.perf_counter()
+            rs.append(solver.solve(data))
+            ts.append(time.perf_counter() - t0)
+        timings[name], results[name] = ts, rs
+    timings["build"] = t_build
+    pairs = list(zip(results["fast"], results["cvxpy"], strict=True))
+    out = {
+        "n_steps": len(steps),
+        "max_disagreement_m": max(float(np.abs(a.l_m - b.l_m).max()) for a, b in pairs),
+        "feasible_fraction": sum(a.status == OPTIMAL for a, _ in pairs) / len(pairs),
+        "statuses_agree": all(a.status == b.status for a, b in pairs),
+        "fast_max_kkt_residual": max(a.kkt.max for a, _ in pairs),
+    }
+    for name in ("build", "fast", "cvxpy"):
+        us = 1e6 * np.asarray(timings[name])
+        out[f"{name}_median_us"] = float(np.median(us))
+        out[f"{name}_p99_us"] = float(np.percentile(us, 99))
     return out

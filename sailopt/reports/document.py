@@ -18,6 +18,7 @@ FIGURE_CAPTIONS = {
     "fig_leg_forces.png": "Leg forces against wind direction, envelope over the tilts (quasi-static)",
     "fig_leg_lengths.png": "Leg lengths against wind direction with the stroke limits",
     "fig_station_3d.png": "The station at home and at the extreme tilt",
+    "fig_timeseries.png": "Wind, windage, tilt, leg forces and power flows against time",
     "fig_fig4_maps.png": "Seed 000 Fig. 4: reaction forces and moments against wind direction and "
                          "tilt, as printed and consistent (quasi-static)",
 }
@@ -56,6 +57,10 @@ def _sections(result: dict) -> list[tuple[str, list[str], list[list[str]]]]:
                   _fmt(ln["area_m2"]), _fmt(ln["power_coefficient"]), _fmt(ln["betz_limit"]),
                   _fmt(ln["drag_coefficient"]), _fmt(ln["drag_bound"]), "; ".join(ln["flags"])]
                  for ln in audit.get("lines", [])]))
+    kpis = result.get("kpis", {})
+    if kpis:
+        out.append(("Key figures", ["quantity", "value"],
+                    [[k, _fmt(v)] for k, v in kpis.items() if not isinstance(v, dict)]))
     design_rows = []
     for name, q in result.get("design", {}).items():
         if isinstance(q, dict) and "value" in q:
@@ -147,6 +152,10 @@ def figures_for(result: dict, tables: dict) -> dict[str, bytes]:
         from .sizing_plots import sizing_figures
 
         return sizing_figures(result, tables)
+    if result.get("kind") == "simulate" and "timeseries" in tables:
+        from .simulate_plots import simulate_figures
+
+        return simulate_figures(result, tables)
     if result.get("kind") == "seed_reproduction" and "fig4_maps" in tables:
         from .seed_plots import seed_figures
 

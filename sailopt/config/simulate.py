@@ -1,0 +1,114 @@
+"""Config of the ``simulate`` study: one station design, its materials, legs, control law and a
+wind record, integrated in time with the consistent 3-D model."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, model_validator
+
+from .base import Finite, Fraction, NonNegative, Positive, Strict
+from .site import SiteConfig
+from .station import AeroConfig, PlatformConfig
+
+
+class SimSailConfig(Strict):
+    """The torus sail(s), all of one size and lumped at the aerodynamic centre (m)."""
+
+    outer_diameter_m: Positive = 6.0
+    inner_diameter_m: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 1.5
+    section_height_m: Positive = 0.84
+    crest_position: Annotated[float, Field(gt=0, lt=1, allow_inf_nan=False)] = 0.3
+    n_sails: Annotated[int, Field(ge=1, le=64)] = 1
+
+
+class MaterialsConfig(Strict):
+    """Masses from geometry: sail shell (areal density × wetted area, plus the inflation gas),
+    a circular mast tube, the upper platform and any mass concentrated at the mast top."""
+
+    sail_areal_density_kg_m2: Positive = 0.4
+    sail_gas_density_kg_m3: NonNegative = 1.225
+    mast_outer_diameter_m: Positive = 0.16
+    mast_wall_m: Positive = 0.005
+    mast_density_kg_m3: Positive = 2700.0
+    platform_mass_kg: Positive = 40.0
+    tip_mass_kg: NonNegative = 5.0
+
+
+class SimWorkingBodyConfig(Strict):
+    mast_length_m: Positive = 10.0
+    aero_centre_height_m: Positive | None = None  # default: the mast top
+
+
+class LegsConfig(Strict):
+    """All six legs alike: spring k, PTO damping c, friction F_c, generator efficiency, end-stop
+    stiffness beyond the platform's leg-length limits, constant preload l_c (m). The spring's free
+    length is the home leg length."""
+
+    stiffness_N_m: Positive = 4.0e4
+    damping_N_s_m: NonNegative = 800.0
+    friction_N: NonNegative = 10.0
+    generator_efficiency: Fraction = 0.85
+    stop_stiffness_N_m: NonNegative = 5.0e6
+    preload_m: Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)] = 0.0
+
+
+class ControlConfig(Strict):
+    """Windage law: ``in_phase`` opens the sail (u = 1) while it moves downwind and vents it to
+    u_min on the return, smoothly over ``law_width_m_s``; ``constant`` holds ``constant_windage``.
+    Above ``fold_speed_m_s`` the sail folds (seed 001 §4)."""
+
+    windage_law: Literal["in_phase", "constant"] = "in_phase"
+    windage_min: Annotated[float, Field(ge=0, lt=1, allow_inf_nan=False)] = 0.1
+    constant_windage: Fraction = 1.0
+    law_width_m_s: Positive = 0.05
+    fold_speed_m_s: Positive = 20.0
+
+
+class WindInputConfig(Strict):
+    """Wind at the shear reference height. ``steady``: mean; ``pulsating``: mean + amplitude·
+    sin(2πt/period) (the seeds' pulsating load); ``turbulent``: IEC Kaimal longitudinal record
+    with σ from IEC 61400-1 category ``turbulence_category``, seeded; ``gust``: IEC extreme
+    operating gust starting at ``gust_start_s``."""
+
+    kind: Literal["steady", "pulsating", "turbulent", "gust"] = "steady"
+    mean_m_s: Annotated[float, Field(ge=0, le=60, allow_inf_nan=False)] = 5.0
+    direction_deg: Finite = 30.0
+    amplitude_m_s: NonNegative = 1.0
+    period_s: Positive = 4.0
+    turbulence_category: Literal["A+", "A", "B", "C"] = "B"
+    seed: Annotated[int, Field(ge=0, le=2**32 - 1)] = 0
+    gust_start_s: NonNegative = 5.0
+
+    @model_validator(mode="after")
+    def _pulsation_below_mean(self):
+        if self.kind == "pulsating" and self.amplitude_m_s > self.mean_m_s:
+            raise ValueError("amplitude_m_s must not exceed mean_m_s (the wind cannot reverse)")
+        return self
+
+
+class SimulationConfig(Strict):
+    duration_s: Annotated[float, Field(gt=0, le=7200, allow_inf_nan=False)] = 60.0
+    step_s: Annotated[float, Field(gt=0, le=0.1, allow_inf_nan=False)] = 0.005
+    method: Literal["rk4", "cvodes"] = "rk4"
+    output_every: Annotated[int, Field(ge=1, le=10000)] = 10
+    tilt_limit_deg: Annotated[float, Field(gt=0, le=30, allow_inf_nan=False)] = 10.5
+
+    @model_validator(mode="after")
+    def _steps_bounded(self):
+        if self.duration_s / self.step_s > 2_000_000:
+            raise ValueError("duration_s / step_s must be at most 2,000,000 steps")
+        return self
+
+
+class SimulateStudyFields(Strict):
+    site: SiteConfig = SiteConfig()
+    sail: SimSailConfig = SimSailConfig()
+    aero: AeroConfig = AeroConfig()
+    working_body: SimWorkingBodyConfig = SimWorkingBodyConfig()
+    materials: MaterialsConfig = MaterialsConfig()
+    platform: PlatformConfig = PlatformConfig()
+    legs: LegsConfig = LegsConfig()
+    control: ControlConfig = ControlConfig()
+    wind: WindInputConfig = WindInputConfig()
+    simulation: SimulationConfig = SimulationConfig()

@@ -1,0 +1,47 @@
+"""Figures of a simulate result: wind and windage, tilt, leg forces and power flows against time."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .figures import new_figure, png_bytes
+
+
+def timeseries_png(result: dict, tables: dict) -> bytes:
+    header, rows = tables["timeseries"]
+    data = np.asarray(rows, dtype=float)
+    col = {h: data[:, i] for i, h in enumerate(header)}
+    t = col["time_s"]
+    limit = result["study"]["simulation"]["tilt_limit_deg"]
+    fig, axes = new_figure(8.0, 8.0, nrows=4, sharex=True)
+    ax = axes[0]
+    ax.plot(t, col["wind_speed_m_s"], label="wind at reference height (m/s)")
+    ax2 = ax.twinx()
+    ax2.plot(t, col["windage"], color="tab:green", lw=0.8, label="windage u (–)")
+    ax2.set_ylim(0, 1.05)
+    ax2.set_ylabel("windage u (–)")
+    ax.set_ylabel("wind (m/s)")
+    ax.legend(loc="upper left", fontsize=7)
+    ax2.legend(loc="upper right", fontsize=7)
+    axes[1].plot(t, np.degrees(col["tilt_rad"]), color="k")
+    axes[1].axhline(limit, color="tab:red", ls="--", lw=0.8)
+    axes[1].text(t[0], limit, " tilt limit", va="bottom", fontsize=7, color="tab:red")
+    axes[1].set_ylabel("tilt (deg)")
+    for i in range(1, 7):
+        axes[2].plot(t, col[f"leg_forces_{i}_N"] / 1e3, lw=0.8, label=f"leg {i + 2}")
+    axes[2].set_ylabel("leg force (kN)\n+ compression")
+    axes[2].legend(fontsize=7, ncols=6, loc="upper left")
+    for key, label in (("aero_power_W", "aerodynamic"), ("pto_power_W", "PTO"),
+                       ("electrical_power_W", "electrical")):
+        axes[3].plot(t, col[key], lw=0.8, label=label)
+    axes[3].set_ylabel("power (W)")
+    axes[3].set_xlabel("time (s)")
+    axes[3].legend(fontsize=7, ncols=3, loc="upper left")
+    k = result["kpis"]
+    axes[0].set_title(f"mean electrical power {k['mean_electrical_power_W']:.3g} W at "
+                      f"{k['mean_wind_m_s']:.3g} m/s (second half)", fontsize=9)
+    return png_bytes(fig)
+
+
+def simulate_figures(result: dict, tables: dict) -> dict[str, bytes]:
+    return {"fig_timeseries.png": timeseries_png(result, tables)}
