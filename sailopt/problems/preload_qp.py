@@ -202,10 +202,12 @@ class PreloadQPData:
 
 
 class KKTResidual(NamedTuple):
-    """KKT residuals of a result in normalised units (x = l/L_s): ``stationarity``
-    ‖∇f + Aᵀy − ν_lo + ν_hi‖∞, ``primal`` (equality rows when optimal, and box), ``dual`` the
-    most negative bound multiplier, ``complementarity`` max |ν·slack|. NaN when nothing was
-    solved (singular pose)."""
+    """KKT residuals of a result in the normalised problem (x = l/L_s ∈ [0, 1], unit-norm rows):
+    ``stationarity`` ‖∇f + ∇c − ν_lo + ν_hi‖∞ relative to max(1, the largest of its terms)
+    (∇c = Aᵀy, or μAᵀ(Ax − b) for the least-violation QP, where μ makes the terms large);
+    ``primal`` the largest equality (when optimal) or bound violation, absolute; ``dual`` the most
+    negative bound multiplier and ``complementarity`` max |ν·slack|, both relative to
+    max(1, ‖ν‖∞). NaN when nothing was solved (singular pose)."""
 
     stationarity: float
     primal: float
@@ -308,11 +310,11 @@ def _box(config, f0, l_prev):
     hard_hi = np.minimum(config.l_max_m, l_prev + r)
     F = config.force_rating_N
     with np.errstate(invalid="ignore"):
-        rate_lo = np.where(np.isinf(F), -np.inf, (f0 - F) / k)
-        rate_hi = np.where(np.isinf(F), np.inf, (f0 + F) / k)
-    lo, hi = np.maximum(hard_lo, rate_lo), np.minimum(hard_hi, rate_hi)
+        rating_lo = np.where(np.isinf(F), -np.inf, (f0 - F) / k)
+        rating_hi = np.where(np.isinf(F), np.inf, (f0 + F) / k)
+    lo, hi = np.maximum(hard_lo, rating_lo), np.minimum(hard_hi, rating_hi)
     bad = lo > hi
-    nearest = np.clip(np.where(rate_hi < hard_lo, hard_lo, hard_hi), hard_lo, hard_hi)
+    nearest = np.clip(np.where(rating_hi < hard_lo, hard_lo, hard_hi), hard_lo, hard_hi)
     lo = np.where(bad, nearest, lo)
     hi = np.where(bad, nearest, hi)
     return lo, hi, tuple(int(i) for i in np.flatnonzero(bad))
@@ -376,17 +378,19 @@ def _kkt(data: PreloadQPData, x, status, y, nu_lo, nu_hi, row_res) -> KKTResidua
     if status == SINGULAR:
         nan = float("nan")
         return KKTResidual(nan, nan, nan, nan)
-    grad = data.hessian_diag * x + data.linear - nu_lo + nu_hi
+    grad_f = data.hessian_diag * x + data.linear
+    grad_c = (data.A.T @ y) if status == OPTIMAL else data.mu * (data.A.T @ row_res)
+    nu = np.abs(nu_lo - nu_hi)
+    terms = max(1.0, float(np.abs(grad_f).max()), float(np.abs(grad_c).max()), float(nu.max()))
+    nu_scale = max(1.0, float(nu.max()))
     s_lo, s_hi = x - data.lower, data.upper - x
     primal = max(0.0, -float(s_lo.min()), -float(s_hi.min()))
     if status == OPTIMAL:
-        grad += data.A.T @ y
         primal = max(primal, float(np.abs(row_res).max()))
-    else:
-        grad += data.mu * (data.A.T @ row_res)
-    dual = max(0.0, -float(nu_lo.min()), -float(nu_hi.min()))
-    comp = max(float(np.abs(nu_lo * s_lo).max()), float(np.abs(nu_hi * s_hi).max()))
-    return KKTResidual(float(np.abs(grad).max()), primal, dual, comp)
+    dual = max(0.0, -float(nu_lo.min()), -float(nu_hi.min())) / nu_scale
+    comp = max(float(np.abs(nu_lo * s_lo).max()), float(np.abs(nu_hi * s_hi).max())) / nu_scale
+    stat = float(np.abs(grad_f + grad_c - nu_lo + nu_hi).max()) / terms
+    return KKTResidual(stat, primal, dual, comp)
 
 
 def kkt_residual(data: PreloadQPData, result: PreloadQPResult) -> KKTResidual:
@@ -424,15 +428,21 @@ def _messages(data, status):
 # --- (a) cvxpy + Clarabel -----------------------------------------------------------------------
 
 
-_CLARABEL_TIGHT = {"tol_gap_abs": 1e-12, "tol_gap_rel": 1e-12, "tol_feas": 1e-12,
-                   "tol_ktratio": 1e-10, "max_iter": 400}
+# Tolerances near double precision; a small static regularisation and more iterative
+# refinement keep degenerate (weakly active) bounds accurate to ~1e-12 in x.
+_CLARABEL_TIGHT = {"tol_gap_abs": 1e-14, "tol_gap_rel": 1e-14, "tol_feas": 1e-14,
+                   "tol_ktratio": 1e-12, "max_iter": 400, "static_regularization_constant": 1e-12,
+                   "iterative_refinement_reltol": 1e-18, "iterative_refinement_abstol": 1e-18,
+                   "iterative_refinement_max_iter": 30}
 
 
 class PreloadQPCvxpy:
     """Reference path: the equality QP and the least-violation QP as two DPP-parametrised cvxpy
     problems (Parameters A, b, box, schedule, previous preload), built once per config and
-    re-solved with Clarabel at tight tolerances (gap 1e-12, feasibility 1e-12). The equality QP
-    is solved first; a primal-infeasible certificate switches to the least-violation QP."""
+    re-solved with Clarabel at tight tolerances (gap and feasibility 1e-14; Clarabel reports
+    "optimal_inaccurate" when it stops at its reduced tolerances, which is accepted). The
+    equality QP is solved first; any other outcome (a primal-infeasible certificate) switches
+    to the least-violation QP."""
 
     def __init__(self, config: PreloadQPConfig):
         import cvxpy as cp
@@ -464,6 +474,7 @@ class PreloadQPCvxpy:
     def solve(self, data: PreloadQPData) -> PreloadQPResult:
         if data.status == SINGULAR:
             return _singular_result(data, "cvxpy-clarabel")
+        self._check_compatible(data.config)
         cp = self._cp
         self._A.value, self._b.value = data.A, data.b
         self._lo.value, self._hi.value = data.lower, data.upper
@@ -477,7 +488,11 @@ class PreloadQPCvxpy:
         problem = self.problem
         if outcome not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
             status, problem = INFEASIBLE, self.least_violation
-            problem.solve(solver=cp.CLARABEL, **_CLARABEL_TIGHT)
+            try:
+                problem.solve(solver=cp.CLARABEL, **_CLARABEL_TIGHT)
+            except cp.error.SolverError as exc:
+                raise NotConvergedError("preload least-violation QP (clarabel)", "solver_error",
+                                        str(exc)) from exc
             if problem.status not in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
                 raise NotConvergedError("preload least-violation QP (clarabel)", problem.status)
         x = np.asarray(self._x.value, dtype=float)
@@ -491,6 +506,19 @@ class PreloadQPCvxpy:
         iters = int(problem.solver_stats.num_iters or 0)
         return _result(data, x, status, y, nu_lo, nu_hi, iters, "cvxpy-clarabel", active,
                        _messages(data, status))
+
+    def _check_compatible(self, other: PreloadQPConfig) -> None:
+        """The compiled objective bakes in k, w, ε, μ and the number of rows."""
+        mine = self.config
+        if other is mine:
+            return
+        same = (len(other.prescribed) == len(mine.prescribed)
+                and np.array_equal(other.stiffness_N_m, mine.stiffness_N_m)
+                and np.array_equal(other.weights, mine.weights)
+                and other.smoothing == mine.smoothing and other.penalty_mu == mine.penalty_mu)
+        if not same:
+            raise ValueError("data was built with a config whose stiffness, weights, smoothing, "
+                             "penalty or number of prescribed rows differ from this solver's")
 
 
 # --- (b) the control-loop path: Goldfarb–Idnani dual active set ----------------------------------
@@ -508,6 +536,8 @@ class _DualActiveSet:
 
     def __init__(self, max_iter: int = 60):
         self.max_iter = max_iter
+        self._eye = np.eye(6)
+        self._no_lam = np.zeros(0)
 
     def _point(self, x, act, sgn):
         """Minimiser with the active legs fixed at their bounds (x[act] already set): fills
@@ -537,8 +567,7 @@ class _DualActiveSet:
         [G Cᵀ; C 0][z; r] = [s_q e_q; 0] in reduced form (z = 0 on the active legs)."""
         free = ~act
         z = np.zeros(6)
-        n_q = np.zeros(6)
-        n_q[q] = s_q
+        n_q = s_q * self._eye[q]
         if self.dense:
             G = self.G
             _, zf, info = _dposv(G[free][:, free], n_q[free])
@@ -556,7 +585,8 @@ class _DualActiveSet:
         return z, rE, n_q - E.T @ rE
 
     def solve(self, G, a, E, e, lo, hi, warm: np.ndarray, tol: float = 1e-12):
-        """(x, λ_E, u (6,), sgn (6,): +1 lower / −1 upper / 0 free, iterations, feasible).
+        """(x, λ_E, u (6,), sgn (6,): +1 lower / −1 upper / 0 free, iterations, feasible,
+        finished: False only if ``max_iter`` stopped it).
         ``G`` is the Hessian diagonal (6,) when E has rows, a dense (6, 6) SPD matrix when not;
         ``warm`` the sgn array of a previous working set."""
         self.dense = G.ndim == 2
@@ -565,7 +595,6 @@ class _DualActiveSet:
         else:
             self.h, self.d = G, 1.0 / G
         self.a, self.E, self.e = a, E, e
-        self._no_lam = np.zeros(0)
         sgn = warm.copy()
         act = sgn != 0.0
         x = np.where(sgn > 0, lo, hi)
@@ -584,17 +613,19 @@ class _DualActiveSet:
                 break
             act &= u >= 0.0
             sgn[~act] = 0.0
-        n_start, feasible = iters, True
+        n_start, feasible, done = iters, True, False
         while iters < self.max_iter:
             s_lo, s_hi = x - lo, hi - x
             if iters == n_start and s_lo.min() >= -tol and s_hi.min() >= -tol:
-                break  # the warm start is already optimal
+                done = True  # the warm start is already optimal
+                break
             s_lo[act] = np.inf
             s_hi[act] = np.inf
             q_lo, q_hi = int(s_lo.argmin()), int(s_hi.argmin())
             q, s_q, slack = (q_lo, 1.0, s_lo[q_lo]) if s_lo[q_lo] <= s_hi[q_hi] else \
                 (q_hi, -1.0, s_hi[q_hi])
             if slack >= -tol:
+                done = True
                 break
             u_q = 0.0
             while iters < self.max_iter:
@@ -608,7 +639,7 @@ class _DualActiveSet:
                 t2 = -slack / zn if zn > 1e-12 else math.inf
                 t = min(t1, t2)
                 if t == math.inf:
-                    feasible = False
+                    feasible, done = False, True
                     break
                 lam = lam - t * rE
                 u = u - t * r
@@ -629,7 +660,7 @@ class _DualActiveSet:
             if out is not None:
                 lam, grad = out
                 u = np.where(act, sgn * grad, 0.0)
-        return x, lam, u, sgn, iters, feasible
+        return x, lam, u, sgn, iters, feasible, done
 
 
 class PreloadQPFast:
@@ -644,7 +675,6 @@ class PreloadQPFast:
         self._warm_lv = np.zeros(6)
         self._no_rows = np.zeros((0, 6))
         self._no_rhs = np.zeros(0)
-        self._m = len(config.prescribed)
 
     def reset(self) -> None:
         """Forget the warm start."""
@@ -654,26 +684,34 @@ class PreloadQPFast:
         if data.status == SINGULAR:
             return _singular_result(data, "fast-active-set")
         h, a = data.hessian_diag, data.linear
-        x, lam, u, sgn, iters, ok = self._gi.solve(h, a, data.A, data.b, data.lower,
-                                                   data.upper, self._warm_eq)
-        status = OPTIMAL
+        m = data.A.shape[0]
+        x, lam, u, sgn, iters, ok, done = self._run(h, a, data.A, data.b, data, self._warm_eq)
+        status, y = OPTIMAL, -lam
         if ok:
-            y = -lam
             self._warm_eq = sgn
         else:
-            status = INFEASIBLE
+            status, y = INFEASIBLE, np.zeros(m)
             G = np.diag(h) + data.mu * (data.A.T @ data.A)
             a = a - data.mu * (data.A.T @ data.b)
-            x, _, u, sgn, more, _ = self._gi.solve(G, a, self._no_rows, self._no_rhs,
-                                                   data.lower, data.upper, self._warm_lv)
+            x, _, u, sgn, more, _, done = self._run(G, a, self._no_rows, self._no_rhs, data,
+                                                    self._warm_lv)
             iters += more
             self._warm_lv = sgn
-            y = np.zeros(self._m)
         active = tuple((i, "lower" if sgn[i] > 0 else "upper") for i in range(6) if sgn[i])
-        nu_lo = np.where(sgn > 0, u, 0.0)
-        nu_hi = np.where(sgn < 0, u, 0.0)
-        return _result(data, x, status, y, nu_lo, nu_hi, iters, "fast-active-set", active,
-                       _messages(data, status))
+        message = _messages(data, status)
+        if not done:
+            message = "; ".join(filter(None, [message, "iteration limit reached: check kkt"]))
+        return _result(data, x, status, y, np.where(sgn > 0, u, 0.0), np.where(sgn < 0, u, 0.0),
+                       iters, "fast-active-set", active, message)
+
+    def _run(self, G, a, E, e, data, warm):
+        out = self._gi.solve(G, a, E, e, data.lower, data.upper, warm)
+        if out[-1]:
+            return out
+        # GI is finite; only round-off cycling could get here: retry cold with a larger budget
+        retry = _DualActiveSet(4 * self._gi.max_iter).solve(G, a, E, e, data.lower, data.upper,
+                                                            np.zeros(6))
+        return retry[:4] + (out[4] + retry[4],) + retry[5:]
 
 
 # --- benchmark -------------------------------------------------------------------------------------
