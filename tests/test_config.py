@@ -111,3 +111,8 @@ def test_every_shipped_study_validates():
     assert studies, "no shipped studies"
     for s in studies:
         load_study(s)
+
+
+def test_bench_unknown_name_exit_2(capsys):
+    assert main(["bench", "--only", "no_such_bench"]) == 2
+    assert "unknown benchmark" in capsys.readouterr().err
