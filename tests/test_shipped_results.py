@@ -26,8 +26,6 @@ def _close(a, b, where=""):
             _close(x, y, f"{where}[{i}]")
     elif isinstance(a, float) or isinstance(b, float):
         assert math.isclose(a, b, rel_tol=REL_TOL, abs_tol=1e-9), f"{where}: {a} != {b}"
-    elif where.endswith(".versions.sailopt") or ".versions." in where:
-        return
     else:
         assert a == b, f"{where}: {a!r} != {b!r}"
 
