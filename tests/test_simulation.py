@@ -270,3 +270,21 @@ def test_bad_simulation_inputs_raise_value_errors():
         sim.simulate(x0, 1e-2, 5, 4.0, 0.0, method="euler")
     with pytest.raises(ValueError, match="width_m_s"):
         S.in_phase_windage_law(0.0)
+
+
+def test_compiled_simulator_matches_virtual_machine():
+    """JIT compilation changes the speed, not the arithmetic: the same run from the compiled
+    step equals the VM run to round-off; without a C compiler the request fails loudly."""
+    from sailopt.problems.jit import CompilationUnavailable
+    from sailopt.problems.simulation_bench import benchmark_station
+
+    model = benchmark_station()
+    x0 = S.static_equilibrium(model, 0.0)
+    vm = S.StationSimulator(model).simulate(x0, 0.005, 300, 6.0, 0.4, 0.0)
+    try:
+        jit = S.StationSimulator(model, compiled=True).simulate(x0, 0.005, 300, 6.0, 0.4, 0.0)
+    except CompilationUnavailable as exc:
+        assert "JIT compilation failed" in str(exc)
+        return
+    np.testing.assert_allclose(jit.state, vm.state, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(jit.leg_forces_N, vm.leg_forces_N, rtol=1e-12, atol=1e-9)

@@ -27,6 +27,7 @@ import numpy as np
 
 from sailopt import backend as B
 from sailopt.errors import NotConvergedError
+from sailopt.problems.jit import compiled as jit_compiled
 from sailopt.physics.body import GRAVITY_M_S2
 from sailopt.physics.dynamics import (
     STATE_NAMES,
@@ -51,6 +52,7 @@ from sailopt.physics.rotations import downwind_unit_vector, rotation_from_rpy
 WindageLaw = Callable[[StationModel, BodyMotion, object], object]
 _N_WORK = 5  # aero, PTO, electrical, friction, preload
 _N_INPUT = 8  # wind [V, α] and six preloads
+_CHUNK = 2000  # steps per mapaccum call: building one for 10⁵ steps costs more than running it
 
 
 def constant_windage_law(windage: float) -> WindageLaw:
@@ -173,7 +175,11 @@ def _series(name: str, value, n_samples: int, width: int | None = None) -> np.nd
 class StationSimulator:
     """CasADi model of one station and windage law, built once and reused for every run."""
 
-    def __init__(self, model: StationModel, windage_law: WindageLaw | None = None):
+    def __init__(self, model: StationModel, windage_law: WindageLaw | None = None,
+                 compiled: bool = False):
+        """``compiled``: JIT-compile the RK4 step and the output function with the system's C
+        compiler (several times faster; raises :class:`CompilationUnavailable` if there is no
+        working compiler). The arithmetic is the same as the virtual machine's."""
         if not isinstance(model, StationModel):
             raise ValueError(f"model must be a StationModel, got {model!r}")
         self.model = model
@@ -198,6 +204,10 @@ class StationSimulator:
             [legs.lengths_m, legs.rates_m_s, legs.forces_N, tilt_angle_rad(R), aero.windage,
              work_rate, ca.vertcat(*en)])
         self._rk4 = rk4_step_function(self._rhs, STATE_SIZE + _N_WORK, _N_INPUT)
+        self.compiled = bool(compiled)
+        if self.compiled:
+            self._rk4 = jit_compiled(self._rk4)
+            self.outputs = jit_compiled(self.outputs)
         self._cvodes = None
         self._accumulated: dict[tuple[str, int], ca.Function] = {}
 
@@ -205,6 +215,32 @@ class StationSimulator:
         """Augmented right-hand side [ẋ; work rates] for inputs [wind (2); l_c (6)]."""
         xdot, work_rate = self.ode(xa[:STATE_SIZE], inputs[2:8], input_rates[2:8], inputs[0:2])
         return ca.vertcat(xdot, work_rate)
+
+    def _integrate(self, method: str, xa0, inputs: np.ndarray, step_s: float) -> np.ndarray:
+        """States after each step, (12 + 5) × N, in chunks of at most ``_CHUNK`` steps so that
+        one built ``mapaccum`` serves runs of any length."""
+        n = inputs.shape[0]
+        out, x = [], xa0
+        for start in range(0, n, _CHUNK):
+            block = inputs[start:start + _CHUNK]
+            traj = self._accumulator(method, block.shape[0])(
+                x, block.T, np.full((1, block.shape[0]), step_s)).full()
+            out.append(traj)
+            x = traj[:, -1]
+        return np.hstack(out)
+
+    def _evaluate_outputs(self, *columns: np.ndarray) -> list[np.ndarray]:
+        """The output function on every sample, in chunks served by cached maps."""
+        n = columns[0].shape[1]
+        parts: list[list[np.ndarray]] = []
+        for start in range(0, n, _CHUNK):
+            block = [c[:, start:start + _CHUNK] for c in columns]
+            size = block[0].shape[1]
+            key = ("outputs", size)
+            if key not in self._accumulated:
+                self._accumulated[key] = self.outputs.map(size)
+            parts.append([o.full() for o in self._accumulated[key](*block)])
+        return [np.hstack(group) for group in zip(*parts, strict=True)]
 
     def _accumulator(self, method: str, n_steps: int) -> ca.Function:
         key = (method, n_steps)
@@ -238,16 +274,16 @@ class StationSimulator:
         samples = np.column_stack([speed, direction, lc])  # (N + 1) × 8
         inputs = np.hstack([samples[:-1], samples[1:]])
         xa0 = np.concatenate([x0, np.zeros(_N_WORK)])
-        traj = self._accumulator(method, n)(xa0, inputs.T, ca.DM.ones(1, n) * step_s)
-        xa = np.hstack([xa0[:, None], np.asarray(traj)])  # (12 + 5) × (N + 1)
+        traj = self._integrate(method, xa0, inputs, step_s)
+        xa = np.hstack([xa0[:, None], traj])  # (12 + 5) × (N + 1)
         if not np.all(np.isfinite(xa)):
             first = int(np.argmax(~np.all(np.isfinite(xa), axis=0)))
             raise NotConvergedError("simulation", f"non-finite state at step {first}",
                                     f"step_s = {step_s} may be too large for the stiffest mode")
         lc_rate = np.diff(lc, axis=0) / step_s
         lc_rate = np.vstack([lc_rate, lc_rate[-1:]])
-        outs = self.outputs.map(n + 1)(xa[:STATE_SIZE], lc.T, lc_rate.T, samples[:, :2].T)
-        L, Ldot, f, tilt, windage, power, energy = (np.asarray(o) for o in outs)
+        L, Ldot, f, tilt, windage, power, energy = self._evaluate_outputs(
+            xa[:STATE_SIZE], lc.T, lc_rate.T, samples[:, :2].T)
         work = xa[STATE_SIZE:]
         return SimulationResult(
             time_s=step_s * np.arange(n + 1), state=xa[:STATE_SIZE].T, wind_speed_m_s=speed,
