@@ -27,7 +27,6 @@ import numpy as np
 
 from sailopt import backend as B
 from sailopt.errors import NotConvergedError
-from sailopt.problems.jit import compiled as jit_compiled
 from sailopt.physics.body import GRAVITY_M_S2
 from sailopt.physics.dynamics import (
     STATE_NAMES,
@@ -48,6 +47,7 @@ from sailopt.physics.dynamics import (
 )
 from sailopt.physics.planar import PLANAR_STATE_SIZE, planar_motion, planar_state_derivative
 from sailopt.physics.rotations import downwind_unit_vector, rotation_from_rpy
+from sailopt.problems.jit import compiled as jit_compiled
 
 WindageLaw = Callable[[StationModel, BodyMotion, object], object]
 _N_WORK = 5  # aero, PTO, electrical, friction, preload
