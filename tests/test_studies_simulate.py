@@ -75,3 +75,25 @@ def test_cli_run_writes_timeseries_and_report(tmp_path):
     rows = (out / "timeseries.csv").read_text().splitlines()
     assert len(rows) == 1 + 4.0 / 0.005 / 5 + 1
     assert res["solver"]["status"] == "success" and (out / "fig_timeseries.png").exists()
+
+
+def test_control_study_end_to_end(tmp_path):
+    """The control study writes the controller log and the sweep, with the sweep's tilt and
+    oscillation constraints in result.json."""
+    text = (ROOT / "studies" / "control_turbulent.yaml").read_text()
+    lines = [ln for ln in text.splitlines() if not ln.startswith("simulation:")]
+    text = "\n".join(lines).replace("wind_speeds_m_s: [3.0, 5.0, 8.0, 12.0, 16.0, 19.5]",
+                                    "wind_speeds_m_s: [5.0, 12.0]").replace("duration_s: 20.0",
+                                                                             "duration_s: 3.0")
+    study = tmp_path / "c.yaml"
+    study.write_text(text + SHORT)
+    out = tmp_path / "out"
+    code = main(["run", str(study), "--out", str(out), "--quiet"])
+    res = json.loads((out / "result.json").read_text())
+    names = [c["name"] for c in res["constraints"]]
+    assert "peak tilt over the wind-speed sweep" in names
+    assert any(n.startswith("smallest tilt swing") for n in names)
+    assert code == (0 if res["status"] == "feasible" else 1)
+    assert len((out / "sweep.csv").read_text().splitlines()) == 3
+    assert res["kpis"]["control_steps"] == 400
+    assert (out / "fig_control.png").exists() and (out / "fig_sweep.png").exists()

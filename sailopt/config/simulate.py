@@ -112,3 +112,41 @@ class SimulateStudyFields(Strict):
     control: ControlConfig = ControlConfig()
     wind: WindInputConfig = WindInputConfig()
     simulation: SimulationConfig = SimulationConfig()
+
+
+class ControllerConfig(Strict):
+    """The preload controller (issue: control layer). ``period_s``: control period (100 Hz by
+    default); ``base_preload_m``: the schedule's mid-stroke preload l_sched (the legs' free length
+    is lengthened by it so that the home pose stays the equilibrium); ``preload_max_m``: preload
+    stroke l_max; ``rate_max_m_s``: actuator rate limit; ``soft_tilt_deg``, ``guard_stiffness_Nm_rad``,
+    ``guard_damping_Nm_s_rad``: the tilt guard; ``hold_heave``: also keep the legs' vertical force
+    at its scheduled value (5 equalities instead of 4); ``rated_speed_m_s``: windage schedule
+    u_max = min(1, (V_r/V)²) above it (null: always 1)."""
+
+    period_s: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False)] = 0.01
+    base_preload_m: Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)] = 0.15
+    preload_max_m: Annotated[float, Field(gt=0, le=2, allow_inf_nan=False)] = 0.3
+    rate_max_m_s: Positive = 0.5
+    soft_tilt_deg: Annotated[float, Field(gt=0, le=30, allow_inf_nan=False)] = 6.0
+    guard_stiffness_Nm_rad: Positive = 2.0e5
+    guard_damping_Nm_s_rad: NonNegative = 2.0e4
+    hold_heave: bool = True
+    rated_speed_m_s: Positive | None = 8.0
+
+    @model_validator(mode="after")
+    def _base_within_stroke(self):
+        if self.base_preload_m > self.preload_max_m:
+            raise ValueError("base_preload_m must not exceed preload_max_m")
+        return self
+
+
+class SweepConfig(Strict):
+    """Wind speeds (m/s, at the reference height) at which the closed loop is also run with the
+    study's wind kind, to show the oscillation sustained from cut-in up to folding; a run counts as
+    oscillating when the peak-to-peak tilt in the wind plane over its second half is at least
+    ``min_tilt_swing_deg``."""
+
+    wind_speeds_m_s: Annotated[list[Annotated[float, Field(gt=0, le=60, allow_inf_nan=False)]],
+                               Field(max_length=30)] = [3.0, 5.0, 8.0, 12.0, 16.0, 20.0]
+    duration_s: Annotated[float, Field(gt=0, le=3600, allow_inf_nan=False)] = 20.0
+    min_tilt_swing_deg: NonNegative = 0.25

@@ -7,7 +7,7 @@ from typing import Annotated, Literal
 from pydantic import Field
 
 from .base import Fraction, Name, Positive, Strict
-from .simulate import SimulateStudyFields
+from .simulate import ControllerConfig, SimulateStudyFields, SweepConfig
 from .site import SiteConfig
 from .station import AeroConfig, PlatformConfig, SailConfig, WorkingBodyConfig
 
@@ -107,7 +107,17 @@ class SimulateStudy(StudyCommon, SimulateStudyFields):
     kind: Literal["simulate"]
 
 
+class ControlStudy(StudyCommon, SimulateStudyFields):
+    """The closed loop: preload QP at the controller rate inside the 3-D simulation, plus a sweep
+    of wind speeds from cut-in to folding."""
+
+    kind: Literal["control"]
+    controller: ControllerConfig = ControllerConfig()
+    sweep: SweepConfig = SweepConfig()
+
+
 STUDY_KINDS: dict[str, type[StudyCommon]] = {
+    "control": ControlStudy,
     "simulate": SimulateStudy,
     "sizing": SizingStudy,
     "seed_reproduction": SeedReproductionStudy,

@@ -71,17 +71,34 @@ def downwind_speed_m_s(model: StationModel, motion: BodyMotion, wind):
     return B.dot(v_ac, downwind_unit_vector(wind[1]))
 
 
-def in_phase_windage_law(width_m_s: float = 0.05) -> WindageLaw:
-    """u = u_min + (1 − u_min)·σ(v_dw/ε): sail open while the aerodynamic centre moves downwind,
-    closed to u_min on the upwind stroke (ε = ``width_m_s``, m/s); the force then works with the
-    motion (physics.md: net power needs the force modulated in phase with the motion)."""
+def windage_ceiling(wind_speed_m_s, rated_speed_m_s: float | None):
+    """The windage schedule's upper value u_max(V): 1 up to the rated speed V_r, then ≈ (V_r/V)²
+    so that the aerodynamic load stops growing with V² (the sail is vented, seed 000 §1);
+    smooth in V: u_max = V_r² / (V_r² + smooth_max(V² − V_r², 0))."""
+    if rated_speed_m_s is None:
+        return 1.0
+    vr2 = rated_speed_m_s * rated_speed_m_s
+    return vr2 / (vr2 + B.smooth_max(wind_speed_m_s * wind_speed_m_s - vr2, 0.0, 0.05 * vr2))
+
+
+def in_phase_windage_law(width_m_s: float = 0.05,
+                         rated_speed_m_s: float | None = None) -> WindageLaw:
+    """u = u_min + (u_max(V) − u_min)·σ(v_dw/ε): sail open while the aerodynamic centre moves
+    downwind, closed to u_min on the upwind stroke (ε = ``width_m_s``, m/s); the force then works
+    with the motion (physics.md: net power needs the force modulated in phase with the motion).
+    u_max(V) is :func:`windage_ceiling` (1 when ``rated_speed_m_s`` is None)."""
     if not (math.isfinite(width_m_s) and width_m_s > 0):
         raise ValueError(f"width_m_s must be finite and > 0 m/s, got {width_m_s!r}")
+    if rated_speed_m_s is not None and not (math.isfinite(rated_speed_m_s)
+                                            and rated_speed_m_s > 0):
+        raise ValueError(f"rated_speed_m_s must be finite and > 0 m/s, got {rated_speed_m_s!r}")
 
     def law(model: StationModel, motion: BodyMotion, wind):
         u_min = model.windage_min
-        return u_min + (1.0 - u_min) * B.sigmoid(downwind_speed_m_s(model, motion, wind),
-                                                 width_m_s)
+        u_max = B.smooth_max(windage_ceiling(wind[0], rated_speed_m_s), u_min, 0.01) \
+            if rated_speed_m_s is not None else 1.0
+        return u_min + (u_max - u_min) * B.sigmoid(downwind_speed_m_s(model, motion, wind),
+                                                   width_m_s)
     return law
 
 
@@ -272,16 +289,32 @@ class StationSimulator:
         direction = _series("wind_direction_rad", wind_direction_rad, n + 1)
         lc = _series("preloads_m", preloads_m, n + 1, 6)
         samples = np.column_stack([speed, direction, lc])  # (N + 1) × 8
-        inputs = np.hstack([samples[:-1], samples[1:]])
         xa0 = np.concatenate([x0, np.zeros(_N_WORK)])
-        traj = self._integrate(method, xa0, inputs, step_s)
-        xa = np.hstack([xa0[:, None], traj])  # (12 + 5) × (N + 1)
-        if not np.all(np.isfinite(xa)):
-            first = int(np.argmax(~np.all(np.isfinite(xa), axis=0)))
-            raise NotConvergedError("simulation", f"non-finite state at step {first}",
+        traj = self.integrate_samples(xa0, samples, step_s, method)
+        return self.assemble_result(np.hstack([xa0[:, None], traj]), samples, step_s)
+
+    def integrate_samples(self, xa0, samples: np.ndarray, step_s: float,
+                          method: str = "rk4") -> np.ndarray:
+        """Advance the augmented state xa0 (12 states + 5 accumulated works, J) over the N steps
+        spanned by ``samples`` ((N + 1) × 8: wind speed m/s, direction rad, six preloads m, piecewise
+        linear in time); returns the (12 + 5) × N states after each step. Raises
+        NotConvergedError on a non-finite state."""
+        inputs = np.hstack([samples[:-1], samples[1:]])
+        traj = self._integrate(method, np.asarray(xa0, dtype=float), inputs, step_s)
+        if not np.all(np.isfinite(traj)):
+            first = int(np.argmax(~np.all(np.isfinite(traj), axis=0)))
+            raise NotConvergedError("simulation", f"non-finite state at step {first + 1}",
                                     f"step_s = {step_s} may be too large for the stiffest mode")
+        return traj
+
+    def assemble_result(self, xa: np.ndarray, samples: np.ndarray,
+                        step_s: float) -> SimulationResult:
+        """The SimulationResult of an augmented trajectory xa ((12 + 5) × (N + 1), first column the
+        start) driven by ``samples`` ((N + 1) × 8)."""
+        n = xa.shape[1] - 1
+        speed, direction, lc = samples[:, 0], samples[:, 1], samples[:, 2:8]
         lc_rate = np.diff(lc, axis=0) / step_s
-        lc_rate = np.vstack([lc_rate, lc_rate[-1:]])
+        lc_rate = np.vstack([lc_rate, lc_rate[-1:]]) if n else np.zeros_like(lc)
         L, Ldot, f, tilt, windage, power, energy = self._evaluate_outputs(
             xa[:STATE_SIZE], lc.T, lc_rate.T, samples[:, :2].T)
         work = xa[STATE_SIZE:]

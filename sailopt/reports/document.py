@@ -19,6 +19,9 @@ FIGURE_CAPTIONS = {
     "fig_leg_lengths.png": "Leg lengths against wind direction with the stroke limits",
     "fig_station_3d.png": "The station at home and at the extreme tilt",
     "fig_timeseries.png": "Wind, windage, tilt, leg forces and power flows against time",
+    "fig_control.png": "The controller: tilt in the wind plane, preload commands, return-moment "
+                       "target",
+    "fig_sweep.png": "Closed loop from cut-in to folding: peak tilt, tilt swing, mean power",
     "fig_fig4_maps.png": "Seed 000 Fig. 4: reaction forces and moments against wind direction and "
                          "tilt, as printed and consistent (quasi-static)",
 }
@@ -152,6 +155,10 @@ def figures_for(result: dict, tables: dict) -> dict[str, bytes]:
         from .sizing_plots import sizing_figures
 
         return sizing_figures(result, tables)
+    if result.get("kind") == "control" and "control_log" in tables:
+        from .simulate_plots import control_figures
+
+        return control_figures(result, tables)
     if result.get("kind") == "simulate" and "timeseries" in tables:
         from .simulate_plots import simulate_figures
 
@@ -174,7 +181,8 @@ def report_files(result: dict, tables: dict) -> dict[str, bytes]:
     return files
 
 
-TEXT_COLUMNS = {"case", "model", "claim", "source", "paper", "unit", "verdict", "sailopt_as_printed",
+TEXT_COLUMNS = {"case", "model", "status", "claim", "source", "paper", "unit", "verdict",
+                "sailopt_as_printed",
                 "consistent_model"}
 
 

@@ -45,3 +45,57 @@ def timeseries_png(result: dict, tables: dict) -> bytes:
 
 def simulate_figures(result: dict, tables: dict) -> dict[str, bytes]:
     return {"fig_timeseries.png": timeseries_png(result, tables)}
+
+
+def control_log_png(result: dict, tables: dict) -> bytes:
+    header, rows = tables["control_log"]
+    col = {h: [r[i] for r in rows] for i, h in enumerate(header)}
+    t = np.asarray(col["time_s"], dtype=float)
+    limit = result["study"]["simulation"]["tilt_limit_deg"]
+    soft = result["study"]["controller"]["soft_tilt_deg"]
+    fig, axes = new_figure(8.0, 6.0, nrows=3, sharex=True)
+    axes[0].plot(t, np.degrees(np.asarray(col["wind_plane_tilt_rad"], dtype=float)), color="k")
+    for y, name, colour in ((limit, "tilt limit β", "tab:red"), (soft, "guard starts", "tab:orange")):
+        axes[0].axhline(y, color=colour, ls="--", lw=0.8)
+        axes[0].text(t[0], y, f" {name}", va="bottom", fontsize=7, color=colour)
+    axes[0].set_ylabel("tilt in wind plane (deg)\n+ downwind")
+    for i in range(1, 7):
+        axes[1].plot(t, np.asarray(col[f"preload_cmd_{i}_m"], dtype=float) * 1e3, lw=0.8,
+                     label=f"leg {i + 2}")
+    axes[1].set_ylabel("preload command (mm)")
+    axes[1].legend(fontsize=7, ncols=6, loc="upper left")
+    axes[2].plot(t, np.asarray(col["return_moment_target_Nm"], dtype=float) / 1e3, color="tab:purple")
+    axes[2].set_ylabel("return moment\ntarget M_x' (kN·m)")
+    axes[2].set_xlabel("time (s)")
+    bad = [tt for tt, s in zip(t, col["status"], strict=True) if s != "optimal"]
+    axes[0].set_title(f"preload QP every {result['study']['controller']['period_s']:g} s; "
+                      f"{len(bad)} of {len(t)} logged solves not optimal", fontsize=9)
+    return png_bytes(fig)
+
+
+def sweep_png(result: dict, tables: dict) -> bytes:
+    header, rows = tables["sweep"]
+    data = np.asarray(rows, dtype=float)
+    col = {h: data[:, i] for i, h in enumerate(header)}
+    v = col["wind_speed_m_s"]
+    limit = result["study"]["simulation"]["tilt_limit_deg"]
+    fig, axes = new_figure(8.0, 3.2, ncols=2)
+    axes[0].plot(v, col["peak_tilt_deg"], "o-", label="peak tilt")
+    axes[0].plot(v, col["tilt_swing_deg"], "s-", label="tilt swing, peak to peak (second half)")
+    axes[0].axhline(limit, color="tab:red", ls="--", lw=0.8)
+    axes[0].text(v[0], limit, " tilt limit", va="bottom", fontsize=7, color="tab:red")
+    axes[0].set_xlabel("wind speed at reference height (m/s)")
+    axes[0].set_ylabel("tilt (deg)")
+    axes[0].legend(fontsize=7, loc="lower center")
+    axes[1].plot(v, col["mean_electrical_power_W"], "o-", color="tab:green")
+    axes[1].set_xlabel("wind speed at reference height (m/s)")
+    axes[1].set_ylabel("mean electrical power (W)")
+    return png_bytes(fig)
+
+
+def control_figures(result: dict, tables: dict) -> dict[str, bytes]:
+    figs = simulate_figures(result, tables)
+    figs["fig_control.png"] = control_log_png(result, tables)
+    if tables.get("sweep") and tables["sweep"][1]:
+        figs["fig_sweep.png"] = sweep_png(result, tables)
+    return figs

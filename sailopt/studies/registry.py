@@ -34,7 +34,7 @@ def register(kind: str):
 
 
 def runner_for(kind: str) -> Runner:
-    from . import seed_reproduction, simulate, sizing  # noqa: F401  (they register runners)
+    from . import control, seed_reproduction, simulate, sizing  # noqa: F401  (register runners)
 
     return _RUNNERS[kind]
 

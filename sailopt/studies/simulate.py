@@ -47,8 +47,11 @@ def mass_properties(study: SimulateStudy, sail: sailmod.TorusSail, aero_height_m
         return bodymod.combine_parts(parts)
 
 
-def station_model(study: SimulateStudy, base_dir: Path | None = None):
-    """The StationModel of a simulate study, with its sail and mass properties."""
+def station_model(study: SimulateStudy, base_dir: Path | None = None,
+                  free_length_extra_m: float = 0.0):
+    """The StationModel of a simulate (or control) study, with its sail. The legs' spring free
+    length is the home leg length plus ``free_length_extra_m`` (a base preload of that size then
+    keeps the home pose as the equilibrium)."""
     s, pf, lg = study.sail, study.platform, study.legs
     with build.section("sail"):
         sail = sailmod.TorusSail(s.outer_diameter_m, s.inner_diameter_m, s.section_height_m,
@@ -60,7 +63,7 @@ def station_model(study: SimulateStudy, base_dir: Path | None = None):
                         else sail.frontal_area_m2)
     mass = mass_properties(study, sail, aero_h)
     with build.section("legs"):
-        legs = [LegModel(stiffness_N_m=lg.stiffness_N_m, free_length_m=float(L),
+        legs = [LegModel(stiffness_N_m=lg.stiffness_N_m, free_length_m=float(L) + free_length_extra_m,
                          damping_N_s_m=lg.damping_N_s_m, generator_efficiency=lg.generator_efficiency,
                          friction_N=lg.friction_N, length_min_m=pf.leg_length_min_m,
                          length_max_m=pf.leg_length_max_m, stop_stiffness_N_m=lg.stop_stiffness_N_m,
@@ -113,10 +116,10 @@ def run_simulate(study: SimulateStudy, base_dir: Path | None = None, quiet: bool
     alpha = math.radians(study.wind.direction_deg)
     res = StationSimulator(model, law).simulate(x0, sim_cfg.step_s, n, speed, alpha, preload,
                                                 sim_cfg.method)
-    return _outcome(study, model, sail, res, speed)
+    return simulation_outcome(study, model, sail, res, speed)
 
 
-def _outcome(study, model, sail, res, speed):
+def simulation_outcome(study, model, sail, res, speed):
     pf, sim_cfg = study.platform, study.simulation
     t = res.time_s
     half = t >= 0.5 * t[-1]  # averages over the second half: start-up transient left out

@@ -1,0 +1,117 @@
+"""Study kind ``control``: the preload-redistribution QP in the loop of the 3-D simulation at the
+controller rate, on the study's wind record, plus a sweep of wind speeds from cut-in to folding
+that shows whether the oscillation is sustained and the tilt stays within the limit."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..config.studies import ControlStudy
+from ..problems.closed_loop import ClosedLoop, TiltGuard
+from ..problems.preload_qp import DEFAULT_PRESCRIBED, PreloadQPConfig
+from ..problems.simulation import (
+    StationSimulator,
+    constant_windage_law,
+    in_phase_windage_law,
+    static_equilibrium,
+)
+from . import build
+from .registry import StudyOutcome, register
+from .results import constraint
+from .simulate import simulation_outcome, station_model, wind_record
+
+
+def closed_loop_for(study: ControlStudy, base_dir: Path | None = None):
+    """(ClosedLoop, model, sail, x0) of a control study, built once for all its runs."""
+    c = study.controller
+    model, sail = station_model(study, base_dir, free_length_extra_m=c.base_preload_m)
+    ctl = study.control
+    law = (in_phase_windage_law(ctl.law_width_m_s, c.rated_speed_m_s)
+           if ctl.windage_law == "in_phase" else constant_windage_law(ctl.constant_windage))
+    prescribed = DEFAULT_PRESCRIBED + (("F_z",) if c.hold_heave else ())
+    with build.section("controller"):
+        qp = PreloadQPConfig(stiffness_N_m=study.legs.stiffness_N_m, l_max_m=c.preload_max_m,
+                             force_rating_N=study.platform.leg_force_rating_N,
+                             rate_max_m_s=c.rate_max_m_s, dt_s=c.period_s, prescribed=prescribed)
+        guard = TiltGuard(math.radians(c.soft_tilt_deg), c.guard_stiffness_Nm_rad,
+                          c.guard_damping_Nm_s_rad)
+        base = np.full(6, c.base_preload_m)
+        loop = ClosedLoop(StationSimulator(model, law), qp, guard, lambda v: base, c.period_s)
+    x0 = static_equilibrium(model, c.base_preload_m)
+    return loop, model, sail, x0
+
+
+def _swing_deg(log) -> float:
+    half = log.wind_plane_tilt_rad[len(log.wind_plane_tilt_rad) // 2:]
+    return math.degrees(float(np.ptp(half))) if half.size else 0.0
+
+
+def run_control(study: ControlStudy, base_dir: Path | None = None, quiet: bool = False):
+    loop, model, sail, x0 = closed_loop_for(study, base_dir)
+    sim_cfg, c = study.simulation, study.controller
+    step = sim_cfg.step_s
+    hub = study.platform.height_m + model.aero_centre_height_m
+    alpha = math.radians(study.wind.direction_deg)
+    n = int(round(sim_cfg.duration_s / step))
+    speed = wind_record(study, n, hub)
+    res, log = loop.run(x0, step, n, speed, alpha, c.base_preload_m, sim_cfg.method)
+    outcome = simulation_outcome(study, model, sail, res, speed)
+
+    sweep_rows = []
+    n_sweep = int(round(study.sweep.duration_s / step))
+    for i, v in enumerate(study.sweep.wind_speeds_m_s):
+        if not quiet:
+            print(f"  sweep {i + 1}/{len(study.sweep.wind_speeds_m_s)}: {v:g} m/s", flush=True)
+        w_study = study.model_copy(update={"wind": study.wind.model_copy(update={"mean_m_s": v})})
+        rec = wind_record(w_study, n_sweep, hub)
+        r, lg = loop.run(x0, step, n_sweep, rec, alpha, c.base_preload_m, sim_cfg.method)
+        half = r.time_s >= 0.5 * r.time_s[-1]
+        sweep_rows.append([v, math.degrees(float(r.tilt_rad.max())), _swing_deg(lg),
+                           float(np.mean(r.electrical_power_W[half])),
+                           float(np.mean(r.windage[half])), lg.infeasible_fraction,
+                           float(r.preloads_m.min()), float(r.preloads_m.max())])
+
+    result = outcome.bundle.result
+    cons = result["constraints"]
+    below_fold = [r for r in sweep_rows if r[0] < study.control.fold_speed_m_s]
+    if sweep_rows:
+        cons.append(constraint("peak tilt over the wind-speed sweep",
+                               max(r[1] for r in sweep_rows), None, sim_cfg.tilt_limit_deg, "deg"))
+    if below_fold:
+        cons.append(constraint("smallest tilt swing below the fold speed (oscillation sustained)",
+                               min(r[2] for r in below_fold), study.sweep.min_tilt_swing_deg,
+                               None, "deg"))
+    failures = [x["name"] for x in cons if not x["satisfied"]]
+    if result["audit"]["verdict"] != "pass":
+        failures.append("physics audit")
+    result["status"] = "feasible" if not failures else "infeasible"
+    result["kpis"].update({
+        "qp_infeasible_fraction": log.infeasible_fraction,
+        "tilt_swing_deg": _swing_deg(log),
+        "preload_min_m": float(res.preloads_m.min()), "preload_max_m": float(res.preloads_m.max()),
+        "control_steps": len(log.status)})
+    result["solver"]["controller"] = (f"preload QP (fast active-set path) every {c.period_s:g} s, "
+                                      f"{len(log.status)} solves")
+    b = outcome.bundle
+    b.add_table("control_log", ["time_s", *[f"preload_cmd_{i}_m" for i in range(1, 7)],
+                                "status", "return_moment_target_Nm", "wind_plane_tilt_rad"],
+                [[t, *cmd.tolist(), st, m, ph] for t, cmd, st, m, ph in
+                 zip(log.time_s, log.preload_command_m, log.status,
+                     log.return_moment_target_Nm, log.wind_plane_tilt_rad, strict=True)
+                 ][:: max(1, sim_cfg.output_every // max(1, int(round(c.period_s / step))))])
+    b.add_table("sweep", ["wind_speed_m_s", "peak_tilt_deg", "tilt_swing_deg",
+                          "mean_electrical_power_W", "mean_windage", "qp_infeasible_fraction",
+                          "preload_min_m", "preload_max_m"], sweep_rows)
+    lines = [outcome.summary.replace("simulate study", "control study", 1),
+             f"  QP: {len(log.status)} solves, infeasible fraction {log.infeasible_fraction:.4f}",
+             "  sweep (wind m/s: peak tilt deg, tilt swing deg, mean electrical W):"]
+    lines += [f"    {r[0]:5.1f}: {r[1]:6.2f} {r[2]:6.2f} {r[3]:9.3g}" for r in sweep_rows]
+    lines += [f"  {'ok  ' if x['satisfied'] else 'FAIL'} {x['name']}: {x['value']:.4g} {x['unit']}"
+              for x in cons[-2:]]
+    return StudyOutcome(b, "\n".join(lines), ok=not failures, failures=failures)
+
+
+register("control")(run_control)

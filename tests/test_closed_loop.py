@@ -1,0 +1,91 @@
+"""The preload QP in the loop: a no-op when nothing needs correcting, a tilt limiter when the wind
+pushes too far, and energy still conserved while the preloads move."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from sailopt.physics import wind as W
+from sailopt.problems.closed_loop import ClosedLoop, TiltGuard, wind_plane_tilt
+from sailopt.problems.preload_qp import DEFAULT_PRESCRIBED, PreloadQPConfig
+from sailopt.problems.simulation import StationSimulator, in_phase_windage_law, static_equilibrium
+from sailopt.problems.simulation_bench import benchmark_station
+
+BASE = 0.15
+BETA = math.radians(10.5)
+STEP = 0.005
+
+
+@pytest.fixture(scope="module")
+def loop():
+    model = benchmark_station()
+    model = dataclasses.replace(model, legs=[dataclasses.replace(leg, free_length_m=leg.free_length_m
+                                                                 + BASE) for leg in model.legs])
+    sim = StationSimulator(model, in_phase_windage_law(0.05))
+    qp = PreloadQPConfig(stiffness_N_m=4e4, l_max_m=0.3, force_rating_N=5e4, rate_max_m_s=0.5,
+                         dt_s=0.01, prescribed=DEFAULT_PRESCRIBED + ("F_z",))
+    guard = TiltGuard(math.radians(6.0), 2e5, 2e4)
+    cl = ClosedLoop(sim, qp, guard, lambda v: np.full(6, BASE), 0.01)
+    return cl, sim, static_equilibrium(model, BASE)
+
+
+def _turbulence(mean, seconds, seed):
+    n = int(round(seconds / STEP))
+    sigma = float(W.normal_turbulence_sigma1_iec61400_1(mean, W.turbulence_category_iref("B")))
+    _, u = W.kaimal_time_series(seconds + STEP, STEP, mean, sigma,
+                                float(W.kaimal_length_scale_m(11.0, "u")), seed)
+    return n, u[: n + 1].clip(min=0.0)
+
+
+def test_wind_plane_tilt_of_a_known_pose():
+    """Mast tilted by φ downwind in the plane of α: φ_w = φ; a rotation rate about −x' reads as
+    the tilt rate."""
+    from sailopt.physics.rotations import rotation_from_rpy, rpy_from_rotation, tilt_rotation
+
+    alpha, phi = 0.7, 0.1
+    rpy = rpy_from_rotation(tilt_rotation(alpha, phi))
+    assert np.allclose(rotation_from_rpy(*rpy), tilt_rotation(alpha, phi))
+    x = np.zeros(12)
+    x[3:6] = rpy
+    x[9:12] = -0.2 * np.array([math.cos(alpha), math.sin(alpha), 0.0])
+    tilt, rate = wind_plane_tilt(x, alpha)
+    assert tilt == pytest.approx(phi, abs=1e-12) and rate == pytest.approx(0.2, abs=1e-12)
+
+
+def test_controller_is_a_no_op_below_the_guard(loop):
+    """With the tilt below the guard's soft tilt the QP's best answer is the schedule itself
+    (every prescribed component keeps its scheduled value), so the closed loop reproduces the
+    open-loop run with constant base preload (to the guard's exponentially small tail)."""
+    cl, sim, x0 = loop
+    n, u = _turbulence(3.0, 8.0, 1)
+    closed, log = cl.run(x0, STEP, n, u, 0.5, BASE)
+    opened = sim.simulate(x0, STEP, n, u, 0.5, BASE)
+    assert max(abs(p) for p in log.wind_plane_tilt_rad) < math.radians(3.0)
+    np.testing.assert_allclose(closed.preloads_m, BASE, atol=1e-9)
+    np.testing.assert_allclose(closed.state, opened.state, atol=1e-8)
+
+
+def test_closed_loop_keeps_tilt_within_beta_in_turbulence(loop):
+    """10 m/s IEC turbulence with no windage venting: the open loop (constant preload) tilts
+    past β; the preload QP with the tilt guard keeps it within β, the oscillation still swings,
+    and the energy balance — now with preload work — still closes."""
+    cl, sim, x0 = loop
+    n, u = _turbulence(10.0, 30.0, 3)
+    opened = sim.simulate(x0, STEP, n, u, math.radians(30.0), BASE)
+    closed, log = cl.run(x0, STEP, n, u, math.radians(30.0), BASE)
+    assert opened.tilt_rad.max() > BETA
+    assert closed.tilt_rad.max() < BETA
+    assert np.ptp(log.wind_plane_tilt_rad[len(log.status) // 2:]) > math.radians(5.0)
+    assert log.infeasible_fraction < 0.05
+    assert closed.preloads_m.max() > BASE + 0.01  # the controller did act
+    residual = np.max(np.abs(closed.energy_balance_residual_J))
+    assert residual < 1e-4 * np.max(np.abs(closed.aero_work_J))
+    assert abs(closed.preload_work_J[-1]) > 0
+
+
+def test_control_period_must_be_whole_steps(loop):
+    cl, _, x0 = loop
+    with pytest.raises(ValueError, match="whole number of steps"):
+        cl.run(x0, 0.003, 10, 5.0, 0.0, BASE)
