@@ -89,3 +89,17 @@ def test_control_period_must_be_whole_steps(loop):
     cl, _, x0 = loop
     with pytest.raises(ValueError, match="whole number of steps"):
         cl.run(x0, 0.003, 10, 5.0, 0.0, BASE)
+
+
+def test_preload_schedule_by_wind_bins():
+    """l_sched(V) interpolates linearly between bins and holds beyond them."""
+    from sailopt.config.simulate import ControllerConfig
+    from sailopt.studies.control import preload_schedule
+
+    c = ControllerConfig(schedule_wind_speeds_m_s=[4.0, 8.0, 16.0],
+                         schedule_preloads_m=[0.10, 0.20, 0.05])
+    sched = preload_schedule(c)
+    assert sched(6.0) == pytest.approx(np.full(6, 0.15))
+    assert sched(2.0) == pytest.approx(np.full(6, 0.10))
+    assert sched(30.0) == pytest.approx(np.full(6, 0.05))
+    assert preload_schedule(ControllerConfig())(9.0) == pytest.approx(np.full(6, 0.15))

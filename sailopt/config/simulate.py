@@ -121,7 +121,9 @@ class ControllerConfig(Strict):
     stroke l_max; ``rate_max_m_s``: actuator rate limit; ``soft_tilt_deg``, ``guard_stiffness_Nm_rad``,
     ``guard_damping_Nm_s_rad``: the tilt guard; ``hold_heave``: also keep the legs' vertical force
     at its scheduled value (5 equalities instead of 4); ``rated_speed_m_s``: windage schedule
-    u_max = min(1, (V_r/V)²) above it (null: always 1)."""
+    u_max = min(1, (V_r/V)²) above it (null: always 1). The preload schedule l_sched(V) by wind
+    bins: ``schedule_wind_speeds_m_s`` / ``schedule_preloads_m`` (linear between bins, held beyond
+    them); empty: ``base_preload_m`` at every speed."""
 
     period_s: Annotated[float, Field(gt=0, le=1, allow_inf_nan=False)] = 0.01
     base_preload_m: Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)] = 0.15
@@ -132,11 +134,24 @@ class ControllerConfig(Strict):
     guard_damping_Nm_s_rad: NonNegative = 2.0e4
     hold_heave: bool = True
     rated_speed_m_s: Positive | None = 8.0
+    schedule_wind_speeds_m_s: Annotated[
+        list[Annotated[float, Field(ge=0, le=60, allow_inf_nan=False)]], Field(max_length=60)
+    ] = []
+    schedule_preloads_m: Annotated[
+        list[Annotated[float, Field(ge=0, le=2, allow_inf_nan=False)]], Field(max_length=60)
+    ] = []
 
     @model_validator(mode="after")
     def _base_within_stroke(self):
         if self.base_preload_m > self.preload_max_m:
             raise ValueError("base_preload_m must not exceed preload_max_m")
+        v, lp = self.schedule_wind_speeds_m_s, self.schedule_preloads_m
+        if len(v) != len(lp):
+            raise ValueError("schedule_wind_speeds_m_s and schedule_preloads_m need equal lengths")
+        if any(b <= a for a, b in zip(v, v[1:], strict=False)):
+            raise ValueError("schedule_wind_speeds_m_s must increase")
+        if any(x > self.preload_max_m for x in lp):
+            raise ValueError("schedule_preloads_m must not exceed preload_max_m")
         return self
 
 

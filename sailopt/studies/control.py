@@ -24,6 +24,16 @@ from .results import constraint
 from .simulate import simulation_outcome, station_model, wind_record
 
 
+def preload_schedule(c):
+    """l_sched(V) (6, m) from the controller config: per wind bin, linear between bins."""
+    if not c.schedule_wind_speeds_m_s:
+        base = np.full(6, c.base_preload_m)
+        return lambda v: base
+    speeds = np.asarray(c.schedule_wind_speeds_m_s)
+    preloads = np.asarray(c.schedule_preloads_m)
+    return lambda v: np.full(6, float(np.interp(v, speeds, preloads)))
+
+
 def closed_loop_for(study: ControlStudy, base_dir: Path | None = None):
     """(ClosedLoop, model, sail, x0) of a control study, built once for all its runs."""
     c = study.controller
@@ -38,8 +48,8 @@ def closed_loop_for(study: ControlStudy, base_dir: Path | None = None):
                              rate_max_m_s=c.rate_max_m_s, dt_s=c.period_s, prescribed=prescribed)
         guard = TiltGuard(math.radians(c.soft_tilt_deg), c.guard_stiffness_Nm_rad,
                           c.guard_damping_Nm_s_rad)
-        base = np.full(6, c.base_preload_m)
-        loop = ClosedLoop(StationSimulator(model, law), qp, guard, lambda v: base, c.period_s)
+        loop = ClosedLoop(StationSimulator(model, law), qp, guard, preload_schedule(c),
+                          c.period_s)
     x0 = static_equilibrium(model, c.base_preload_m)
     return loop, model, sail, x0
 
