@@ -31,14 +31,22 @@ def _cmd_validate(args) -> int:
 
 def _cmd_run(args) -> int:
     from .config.loader import load_study
+    from .studies.points import Execution
     from .studies.registry import runner_for, study_dir
     from .studies.results import run_info, write_bundle
 
+    if args.workers is not None and args.workers < 1:
+        raise StudyInputError(f"--workers: must be at least 1, got {args.workers}")
+    if args.workers is not None and args.scheduler:
+        raise StudyInputError("--workers and --scheduler: give one of them, not both")
     study = load_study(args.study)
     out = Path(args.out) if args.out else Path("results") / study.name
+    ex = Execution(out_dir=out.resolve(), resume=args.resume, workers=args.workers,
+                   scheduler=args.scheduler, quiet=args.quiet)
     t0 = time.perf_counter()
-    outcome = runner_for(study.kind)(study, base_dir=study_dir(args.study), quiet=args.quiet)
-    outcome.bundle.result["run"] = run_info(time.perf_counter() - t0)
+    outcome = runner_for(study.kind)(study, base_dir=study_dir(args.study), quiet=args.quiet,
+                                     execution=ex)
+    outcome.bundle.result["run"] = run_info(time.perf_counter() - t0) | outcome.run_notes
     from .reports.document import report_files
 
     outcome.bundle.files.update(report_files(outcome.bundle.result, outcome.bundle.tables))
@@ -99,6 +107,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("study", help="study YAML file")
     r.add_argument("--out", help="result directory (default results/<study name>)")
     r.add_argument("--quiet", action="store_true", help="no progress output")
+    r.add_argument("--resume", action="store_true",
+                   help="reuse the points of an interrupted or earlier run; compute only the rest")
+    r.add_argument("--workers", type=int, help="run the points on a local Dask cluster of N workers")
+    r.add_argument("--scheduler", help="run the points on an existing Dask scheduler (address)")
     r.set_defaults(func=_cmd_run)
 
     rp = sub.add_parser("report", help="regenerate report.html / report.md of a result directory")

@@ -5,6 +5,7 @@ that shows whether the oscillation is sustained and the tilt stays within the li
 from __future__ import annotations
 
 import math
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +20,7 @@ from ..problems.simulation import (
     static_equilibrium,
 )
 from . import build
+from .points import Execution, run_points
 from .registry import StudyOutcome, register
 from .results import constraint
 from .simulate import simulation_outcome, station_model, wind_record
@@ -59,7 +61,34 @@ def _swing_deg(log) -> float:
     return math.degrees(float(np.ptp(half))) if half.size else 0.0
 
 
-def run_control(study: ControlStudy, base_dir: Path | None = None, quiet: bool = False):
+SWEEP_COLUMNS = ["wind_speed_m_s", "peak_tilt_deg", "tilt_swing_deg", "mean_electrical_power_W",
+                 "mean_windage", "qp_infeasible_fraction", "preload_min_m", "preload_max_m"]
+
+
+def control_sweep_point(payload: dict, base_dir: Path | None = None) -> dict:
+    """One sweep point: the closed loop at ``payload['wind_speed_m_s']`` with the study's wind kind
+    (a pure function of the payload, so serial, resumed and Dask runs agree)."""
+    from ..config.loader import parse_study_dict
+
+    study = parse_study_dict(payload["study"], "sweep point")
+    v = float(payload["wind_speed_m_s"])
+    loop, model, _, x0 = closed_loop_for(study, base_dir)
+    step, c = study.simulation.step_s, study.controller
+    n = int(round(study.sweep.duration_s / step))
+    w_study = study.model_copy(update={"wind": study.wind.model_copy(update={"mean_m_s": v})})
+    rec = wind_record(w_study, n, study.platform.height_m + model.aero_centre_height_m)
+    r, lg = loop.run(x0, step, n, rec, math.radians(study.wind.direction_deg), c.base_preload_m,
+                     study.simulation.method)
+    half = r.time_s >= 0.5 * r.time_s[-1]
+    row = [v, math.degrees(float(r.tilt_rad.max())), _swing_deg(lg),
+           float(np.mean(r.electrical_power_W[half])), float(np.mean(r.windage[half])),
+           lg.infeasible_fraction, float(r.preloads_m.min()), float(r.preloads_m.max())]
+    return dict(zip(SWEEP_COLUMNS, row, strict=True))
+
+
+def run_control(study: ControlStudy, base_dir: Path | None = None, quiet: bool = False,
+                execution: Execution | None = None, **_):
+    ex = execution or Execution(quiet=quiet)
     loop, model, sail, x0 = closed_loop_for(study, base_dir)
     sim_cfg, c = study.simulation, study.controller
     step = sim_cfg.step_s
@@ -70,19 +99,10 @@ def run_control(study: ControlStudy, base_dir: Path | None = None, quiet: bool =
     res, log = loop.run(x0, step, n, speed, alpha, c.base_preload_m, sim_cfg.method)
     outcome = simulation_outcome(study, model, sail, res, speed)
 
-    sweep_rows = []
-    n_sweep = int(round(study.sweep.duration_s / step))
-    for i, v in enumerate(study.sweep.wind_speeds_m_s):
-        if not quiet:
-            print(f"  sweep {i + 1}/{len(study.sweep.wind_speeds_m_s)}: {v:g} m/s", flush=True)
-        w_study = study.model_copy(update={"wind": study.wind.model_copy(update={"mean_m_s": v})})
-        rec = wind_record(w_study, n_sweep, hub)
-        r, lg = loop.run(x0, step, n_sweep, rec, alpha, c.base_preload_m, sim_cfg.method)
-        half = r.time_s >= 0.5 * r.time_s[-1]
-        sweep_rows.append([v, math.degrees(float(r.tilt_rad.max())), _swing_deg(lg),
-                           float(np.mean(r.electrical_power_W[half])),
-                           float(np.mean(r.windage[half])), lg.infeasible_fraction,
-                           float(r.preloads_m.min()), float(r.preloads_m.max())])
+    study_json = study.model_dump(mode="json")
+    payloads = [{"study": study_json, "wind_speed_m_s": v} for v in study.sweep.wind_speeds_m_s]
+    swept = run_points("sweep", payloads, partial(control_sweep_point, base_dir=base_dir), ex)
+    sweep_rows = [[p[k] for k in SWEEP_COLUMNS] for p in swept.results]
 
     result = outcome.bundle.result
     cons = result["constraints"]
@@ -112,16 +132,16 @@ def run_control(study: ControlStudy, base_dir: Path | None = None, quiet: bool =
                  zip(log.time_s, log.preload_command_m, log.status,
                      log.return_moment_target_Nm, log.wind_plane_tilt_rad, strict=True)
                  ][:: max(1, sim_cfg.output_every // max(1, int(round(c.period_s / step))))])
-    b.add_table("sweep", ["wind_speed_m_s", "peak_tilt_deg", "tilt_swing_deg",
-                          "mean_electrical_power_W", "mean_windage", "qp_infeasible_fraction",
-                          "preload_min_m", "preload_max_m"], sweep_rows)
+    b.add_table("sweep", SWEEP_COLUMNS, sweep_rows)
+    run_notes = {"sweep_points_computed": swept.computed, "sweep_points_reused": swept.reused}
     lines = [outcome.summary.replace("simulate study", "control study", 1),
              f"  QP: {len(log.status)} solves, infeasible fraction {log.infeasible_fraction:.4f}",
              "  sweep (wind m/s: peak tilt deg, tilt swing deg, mean electrical W):"]
     lines += [f"    {r[0]:5.1f}: {r[1]:6.2f} {r[2]:6.2f} {r[3]:9.3g}" for r in sweep_rows]
     lines += [f"  {'ok  ' if x['satisfied'] else 'FAIL'} {x['name']}: {x['value']:.4g} {x['unit']}"
               for x in cons[-2:]]
-    return StudyOutcome(b, "\n".join(lines), ok=not failures, failures=failures)
+    return StudyOutcome(b, "\n".join(lines), ok=not failures, failures=failures,
+                        run_notes=run_notes)
 
 
 register("control")(run_control)

@@ -19,6 +19,7 @@ class StudyOutcome:
     summary: str
     ok: bool
     failures: list[str] = field(default_factory=list)
+    run_notes: dict = field(default_factory=dict)  # goes to result.json's varying "run" block
 
 
 Runner = Callable[..., StudyOutcome]

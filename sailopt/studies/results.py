@@ -126,17 +126,27 @@ def write_bundle(out_dir: str | Path, bundle: ResultBundle) -> Path:
         os.replace(staging, out)
         if old is not None:
             shutil.rmtree(old, ignore_errors=True)
+        shutil.rmtree(points_folder(out), ignore_errors=True)
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
         raise
     return out
 
 
+def points_folder(out_dir: Path) -> Path:
+    """Where a multi-point study stores its finished points while it runs (hidden, beside the
+    result folder)."""
+    out_dir = Path(out_dir)
+    return out_dir.parent / f".{out_dir.name}.points"
+
+
 def _keep_subfolders(out: Path, staging: Path) -> None:
-    """Per-point files of resumable studies live in ``points/``; carry them into the new result."""
-    points = out / "points"
-    if points.is_dir():
-        shutil.copytree(points, staging / "points")
+    """Per-point files of resumable studies: the running study's hidden folder, else the previous
+    result's ``points/``, become ``points/`` of the new result."""
+    for source in (points_folder(out), out / "points"):
+        if source.is_dir():
+            shutil.copytree(source, staging / "points")
+            return
 
 
 def run_info(wall_time_s: float) -> dict:

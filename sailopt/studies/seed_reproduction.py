@@ -181,7 +181,7 @@ def _fig4_table(study, body):
 
 
 def run_seed_reproduction(study: SeedReproductionStudy, base_dir: Path | None = None,
-                          quiet: bool = False):
+                          quiet: bool = False, **_):
     rho = build.air_density_kg_m3(study.site)
     body = _body(study, rho)
     rows = _sizing_rows(study, rho) + [_breakdown_row(study)]

@@ -103,7 +103,7 @@ def wind_record(study: SimulateStudy, n_steps: int, hub_height_m: float) -> np.n
         float(windmod.turbulence_scale_m(hub_height_m))), dtype=float)
 
 
-def run_simulate(study: SimulateStudy, base_dir: Path | None = None, quiet: bool = False):
+def run_simulate(study: SimulateStudy, base_dir: Path | None = None, quiet: bool = False, **_):
     model, sail = station_model(study, base_dir)
     sim_cfg, ctl = study.simulation, study.control
     n = int(round(sim_cfg.duration_s / sim_cfg.step_s))

@@ -67,7 +67,7 @@ def _max_drag_coefficient(model, beta_rad: float) -> float:
     return max(float(model.coefficients(t)[1]) for t in np.linspace(0.0, beta_rad, 21))
 
 
-def run_sizing(study: SizingStudy, base_dir: Path | None = None, quiet: bool = False):
+def run_sizing(study: SizingStudy, base_dir: Path | None = None, quiet: bool = False, **_):
     rho = build.air_density_kg_m3(study.site)
     proportions = build.sail_proportions(study.sail)
     geom = build.platform_geometry(study.platform)

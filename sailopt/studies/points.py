@@ -1,0 +1,133 @@
+"""Multi-point studies: independent points computed serially, on a local Dask cluster or on an
+existing Dask scheduler, each stored atomically as it finishes, so ``--resume`` recomputes only
+what is missing and a run killed at any moment loses nothing and repeats nothing.
+
+A point is a pure function of its JSON input (``fn(payload) -> dict``), so serial, resumed and
+distributed runs give identical results. Point files live in a hidden folder beside the result
+(``.<name>.points/``) while the study runs and are carried into ``<result>/points/`` with it."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..errors import StudyInputError
+from .results import atomic_write_text, points_folder, to_json_text
+
+
+@dataclass(frozen=True)
+class Execution:
+    """How to run a study's points: result folder (for point files), resume, Dask workers or
+    scheduler address, progress output."""
+
+    out_dir: Path | None = None
+    resume: bool = False
+    workers: int | None = None
+    scheduler: str | None = None
+    quiet: bool = False
+
+
+@dataclass
+class PointRun:
+    """What :func:`run_points` did: results in input order, and how many were computed/reused."""
+
+    results: list[dict]
+    computed: int = 0
+    reused: int = 0
+    keys: list[str] = field(default_factory=list)
+
+
+def point_key(name: str, payload: dict) -> str:
+    digest = hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()[:16]
+    return f"{name}-{digest}"
+
+
+def _progress(done: int, total: int, quiet: bool) -> None:
+    if quiet or total <= 1:
+        return
+    width = 30
+    filled = int(width * done / total)
+    sys.stderr.write(f"\r  [{'#' * filled}{'.' * (width - filled)}] {done}/{total} points")
+    if done == total:
+        sys.stderr.write("\n")
+    sys.stderr.flush()
+
+
+def _load(path: Path, payload: dict) -> dict | None:
+    try:
+        stored = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None  # a missing or unreadable point is simply recomputed
+    return stored["result"] if stored.get("payload") == payload else None
+
+
+def _existing(out_dir: Path | None, key: str, payload: dict) -> dict | None:
+    if out_dir is None:
+        return None
+    for folder in (points_folder(out_dir), out_dir / "points"):
+        found = _load(folder / f"{key}.json", payload)
+        if found is not None:
+            return found
+    return None
+
+
+def _client(ex: Execution):
+    from dask.distributed import Client, LocalCluster
+
+    if ex.scheduler:
+        try:
+            return Client(ex.scheduler, timeout="10s"), None
+        except OSError as exc:
+            raise StudyInputError(f"--scheduler: cannot reach {ex.scheduler!r} ({exc})") from None
+    cluster = LocalCluster(n_workers=ex.workers, threads_per_worker=1, processes=True,
+                           dashboard_address=None)
+    return Client(cluster), cluster
+
+
+def run_points(name: str, payloads: list[dict], fn: Callable[[dict], dict],
+               ex: Execution) -> PointRun:
+    """Compute ``fn(payload)`` for every payload (skipping stored ones when resuming), storing each
+    result atomically as it finishes; returns the results in input order."""
+    keys = [point_key(name, p) for p in payloads]
+    results: list[dict | None] = [None] * len(payloads)
+    run = PointRun(results=[], keys=keys)
+    store = points_folder(ex.out_dir) if ex.out_dir is not None else None
+    if ex.resume:
+        for i, (k, p) in enumerate(zip(keys, payloads, strict=True)):
+            results[i] = _existing(ex.out_dir, k, p)
+        run.reused = sum(r is not None for r in results)
+    todo = [i for i, r in enumerate(results) if r is None]
+    done = len(payloads) - len(todo)
+    _progress(done, len(payloads), ex.quiet)
+
+    def keep(i: int, res: dict) -> None:
+        nonlocal done
+        results[i] = res
+        if store is not None:
+            atomic_write_text(store / f"{keys[i]}.json",
+                              to_json_text({"payload": payloads[i], "result": res}))
+        done += 1
+        _progress(done, len(payloads), ex.quiet)
+
+    if todo and (ex.workers or ex.scheduler):
+        from dask.distributed import as_completed
+
+        client, cluster = _client(ex)
+        try:
+            futures = {client.submit(fn, payloads[i], pure=False): i for i in todo}
+            for fut in as_completed(futures):
+                keep(futures[fut], fut.result())
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    else:
+        for i in todo:
+            keep(i, fn(payloads[i]))
+    run.computed = len(todo)
+    run.results = [r for r in results if r is not None]
+    return run
