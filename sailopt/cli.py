@@ -76,6 +76,15 @@ def _cmd_report(args) -> int:
     return 0
 
 
+def _cmd_check(args) -> int:
+    from .studies.certificate import certify, format_checks
+
+    checks, result = certify(args.result_dir)
+    print(f"certificate of {result.get('study', {}).get('name', '?')} ({result.get('kind')}):")
+    print(format_checks(checks))
+    return 0 if all(c.ok for c in checks) else 1
+
+
 def _cmd_bench(args) -> int:
     from .bench import format_benchmarks, run_benchmarks, to_json
     from .studies.results import atomic_write_text
@@ -116,6 +125,10 @@ def build_parser() -> argparse.ArgumentParser:
     rp = sub.add_parser("report", help="regenerate report.html / report.md of a result directory")
     rp.add_argument("result_dir", help="a result directory written by 'sailopt run'")
     rp.set_defaults(func=_cmd_report)
+
+    c = sub.add_parser("check", help="re-check a result independently (exit 0 only if all hold)")
+    c.add_argument("result_dir", help="a result directory written by 'sailopt run'")
+    c.set_defaults(func=_cmd_check)
 
     b = sub.add_parser("bench", help="run the benchmark suite and print/save JSON")
     b.add_argument("--json", help="also write the JSON report to this file")

@@ -1,0 +1,178 @@
+"""``sailopt check RESULT_DIR``: an independent re-check of a result, without the graph that made
+it. The design is rebuilt from result.json alone and re-evaluated with plain numpy on a denser grid
+than the study used (or re-simulated), every hardware limit is checked with its margin, the
+recorded figures must be reproduced within a stated tolerance, and the physics audit is re-run.
+Exit 0 only if every check holds; 1 if any fails (a recorded solver status other than success
+counts as a failure); 2 if the folder is not a usable result."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..config.loader import parse_study_dict
+from ..errors import StudyInputError
+from ..physics.platform import (
+    SingularPoseError,
+    condition_number,
+    leg_forces_N,
+    leg_lengths_m,
+    tilt_pose,
+)
+from . import build
+
+REL_TOL = 1e-6  # recorded figures must be reproduced to this relative tolerance
+
+
+@dataclass(frozen=True)
+class Check:
+    name: str
+    value: float
+    limit: float | None
+    unit: str
+    ok: bool
+    note: str = ""
+
+
+def _limit(name, value, upper=None, lower=None, unit="", note="") -> Check:
+    ok = math.isfinite(value) and (upper is None or value <= upper) and (
+        lower is None or value >= lower)
+    return Check(name, float(value), upper if upper is not None else lower, unit, bool(ok), note)
+
+
+def _reproduced(name, fresh, recorded, unit="", tol=REL_TOL) -> Check:
+    err = abs(fresh - recorded) / max(abs(recorded), 1e-12)
+    return Check(f"{name} reproduced", err, tol, "relative", bool(err <= tol),
+                 f"recorded {recorded:.6g} {unit}, recomputed {fresh:.6g} {unit}")
+
+
+def _check_sizing(result: dict, study) -> list[Check]:
+    """Dense re-check: twice the wind directions and tilts of the study, every case's loads."""
+    from .sizing import _reference_area_m2, _wrench
+
+    geom = build.platform_geometry(study.platform)
+    pf, wb = study.platform, study.working_body
+    proportions = build.sail_proportions(study.sail)
+    model = build.aero_model(study.aero, proportions.breakdown_angle_rad,
+                             proportions.aspect_ratio, None)
+    rho = build.air_density_kg_m3(study.site)
+    beta = max(math.radians(study.loads.tilt_deg), proportions.breakdown_angle_rad)
+    n_a, n_t = 2 * study.loads.n_wind_directions, 2 * study.loads.n_tilts
+    aero_h = wb.aero_centre_height_m or wb.mast_length_m
+    from ..physics import sail as sailmod
+
+    worst_f, worst_k, lmin, lmax, singular = 0.0, 0.0, math.inf, -math.inf, 0
+    for case in result["design"]["sails_by_speed"]:
+        sail = sailmod.TorusSail(case["outer_diameter_m"], case["inner_diameter_m"],
+                                 case["section_height_m"], crest_position=study.sail.crest_position)
+        split = sailmod.SailSplit(case["n_sails"], sail, study.sail.area_kind,
+                                  case["seed_area_m2"] / case["n_sails"], case["seed_area_m2"])
+        area = _reference_area_m2(model.reference_area_kind, split, case["seed_area_m2"])
+        for k in range(n_a):
+            alpha = 2 * math.pi * k / n_a
+            for j in range(n_t + 1):
+                phi = beta * j / n_t
+                p, R = tilt_pose(geom, alpha, phi, wb.mass_centre_height_m)
+                w = _wrench(study, model, area, rho, case["wind_speed_m_s"], alpha, phi, R,
+                            aero_h)[0]
+                L = leg_lengths_m(geom, p, R)
+                lmin, lmax = min(lmin, float(L.min())), max(lmax, float(L.max()))
+                worst_k = max(worst_k, condition_number(geom, p, R))
+                try:
+                    worst_f = max(worst_f, float(np.abs(leg_forces_N(geom, p, R, w)).max()))
+                except SingularPoseError:
+                    singular += 1
+    recorded = result["kpis"]["max_leg_force_N"]
+    return [
+        _limit(f"leg force on a {n_a}×{n_t + 1} grid", worst_f, upper=pf.leg_force_rating_N,
+               unit="N", note=f"study grid recorded {recorded:.6g} N"),
+        _limit("condition number", worst_k, upper=pf.condition_number_max),
+        _limit("shortest leg", lmin, lower=pf.leg_length_min_m, unit="m"),
+        _limit("longest leg", lmax, upper=pf.leg_length_max_m, unit="m"),
+        _limit("singular poses", singular, upper=0),
+        Check("dense grid not below the study's worst force", worst_f, recorded, "N",
+              worst_f >= recorded * (1 - REL_TOL)),
+    ]
+
+
+def _check_simulation(result: dict, study, kind: str) -> list[Check]:
+    """Re-simulate from the study alone and compare the recorded figures; re-check limits."""
+    if kind == "control":
+        from .control import run_control as runner
+    else:
+        from .simulate import run_simulate as runner
+    from .points import Execution
+
+    fresh = runner(study, base_dir=None, quiet=True, execution=Execution(quiet=True))
+    fr = fresh.bundle.result
+    checks = [_reproduced(name, fr["kpis"][name], result["kpis"][name], "W")
+              for name in ("mean_electrical_power_W", "mean_aero_power_W")]
+    checks.append(_reproduced("peak tilt", fr["kpis"]["peak_tilt_deg"],
+                              result["kpis"]["peak_tilt_deg"], "deg"))
+    for c in fr["constraints"]:
+        checks.append(Check(c["name"], c["value"], c["upper"] if c["upper"] is not None
+                            else c["lower"], c["unit"], c["satisfied"]))
+    return checks
+
+
+def _audit_checks(result: dict, study) -> list[Check]:
+    """Re-run the audit of every figure sailopt claims (the seeds' own figures stay flagged in the
+    result and are not sailopt's claims)."""
+    from ..problems.audit import audit_power
+
+    rho = build.air_density_kg_m3(study.site)
+    out = []
+    for ln in result.get("audit", {}).get("lines", []):
+        if ln["source"].startswith("seed"):
+            continue
+        drag = {} if ln["drag_coefficient"] is None else {ln["area_name"]: ln["drag_coefficient"]}
+        redo = audit_power(ln["figure"], ln["source"], ln["power_W"], ln["wind_speed_m_s"], rho,
+                           {ln["area_name"]: ln["area_m2"]}, drag)[0]
+        bound = min(x for x in (redo.betz_limit, redo.drag_bound) if x is not None)
+        out.append(Check(f"audit: {ln['figure']} on {ln['area_name']}", redo.power_coefficient,
+                         bound, "-", not redo.flags))
+    return out
+
+
+def certify(result_dir: str | Path) -> tuple[list[Check], dict]:
+    d = Path(result_dir)
+    try:
+        result = json.loads((d / "result.json").read_text(encoding="utf-8"))
+        study = parse_study_dict(result["study"], str(d / "result.json"))
+    except FileNotFoundError:
+        raise StudyInputError("no result.json in this folder", str(d)) from None
+    except (ValueError, KeyError, TypeError) as exc:
+        raise StudyInputError(f"result.json is not a usable sailopt result ({exc})", str(d)) \
+            from None
+    checks = [Check("recorded status", 0.0, None, "-",
+                    result.get("status") in ("feasible", "reproduced"),
+                    f"status {result.get('status')!r}")]
+    status = str(result.get("solver", {}).get("status", ""))
+    checks.append(Check("solver status", 0.0, None, "-",
+                        status in ("success", "Solve_Succeeded") or status.startswith("not appl"),
+                        status))
+    checks += [Check(f"recorded constraint: {c['name']}", c["value"], c["upper"] if c["upper"]
+                     is not None else c["lower"], c["unit"], bool(c["satisfied"]))
+               for c in result.get("constraints", [])]
+    kind = result.get("kind")
+    if kind == "sizing":
+        checks += _check_sizing(result, study)
+    elif kind in ("simulate", "control"):
+        checks += _check_simulation(result, study, kind)
+    checks += _audit_checks(result, study)
+    return checks, result
+
+
+def format_checks(checks: list[Check]) -> str:
+    lines = [f"  {'':4} {'check':60} {'value':>12} {'limit':>12} unit"]
+    for c in sorted(checks, key=lambda c: c.ok):
+        lim = "" if c.limit is None else f"{c.limit:12.6g}"
+        lines.append(f"  {'ok  ' if c.ok else 'FAIL'} {c.name[:60]:60} {c.value:12.6g} "
+                     f"{lim:>12} {c.unit}" + (f"  ({c.note})" if c.note else ""))
+    n_bad = sum(not c.ok for c in checks)
+    lines.append(f"{len(checks) - n_bad} checks hold, {n_bad} fail")
+    return "\n".join(lines)
