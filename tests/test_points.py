@@ -104,3 +104,17 @@ def test_sigkill_then_resume_equals_uninterrupted_run(tmp_path):
     assert run_block["sweep_points_computed"] == 5 - stored
     assert _result_without_run(out) == _result_without_run(ref)
     assert not store.exists() and len(list((out / "points").glob("*.json"))) == 5
+
+
+def test_same_study_twice_serial_and_two_workers_byte_identical(tmp_path):
+    """Determinism: result.json of the same study run twice serially and once on two Dask
+    workers is byte-identical once the 'run' block (time stamp, timing, counts) is removed."""
+    from sailopt.studies.results import to_json_text
+
+    study = _small_study(tmp_path)
+    texts = []
+    for name, extra in (("a", []), ("b", []), ("dask", ["--workers", "2"])):
+        out = tmp_path / name
+        subprocess.run(_cli("run", str(study), "--out", str(out), "--quiet", *extra), check=True)
+        texts.append(to_json_text(_result_without_run(out)))
+    assert texts[0] == texts[1] == texts[2]
