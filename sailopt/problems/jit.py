@@ -19,7 +19,8 @@ class CompilationUnavailable(SailoptError):
     """No C compiler could build the CasADi function; the caller falls back to the VM."""
 
 
-def compiled(fn: ca.Function, flags: tuple[str, ...] = ("-O2",)) -> ca.Function:
+def compiled(fn: ca.Function, flags: tuple[str, ...] = ("-O3", "-march=native", "-ffp-contract=off")
+             ) -> ca.Function:
     """A JIT-compiled copy of SX function ``fn`` (same inputs/outputs, same arithmetic, no
     fast-math), built in a private temporary folder that is removed once the library is loaded."""
     folder = tempfile.mkdtemp(prefix="sailopt-jit-")

@@ -210,8 +210,11 @@ class StationSimulator:
         xdot = state_derivative(model, x, controls, wind)
         pw = powers(model, x, controls, wind, lc_rate)
         work_rate = ca.vertcat(*pw)
+        # cse: the power terms repeat the leg and aero sub-expressions of ẋ; merging identical
+        # nodes nearly halves the instruction count without changing any result
         self.ode = ca.Function("ode", [x, lc, lc_rate, wind], [xdot, work_rate],
-                               ["x", "lc", "lc_rate", "wind"], ["xdot", "work_rate"])
+                               ["x", "lc", "lc_rate", "wind"], ["xdot", "work_rate"],
+                               {"cse": True})
         legs = leg_state(model, x, lc)
         en = energies(model, x, controls)
         R = rotation_from_rpy(x[3], x[4], x[5])
@@ -219,7 +222,7 @@ class StationSimulator:
         self.outputs = ca.Function(
             "outputs", [x, lc, lc_rate, wind],
             [legs.lengths_m, legs.rates_m_s, legs.forces_N, tilt_angle_rad(R), aero.windage,
-             work_rate, ca.vertcat(*en)])
+             work_rate, ca.vertcat(*en)], {"cse": True})
         self._rk4 = rk4_step_function(self._rhs, STATE_SIZE + _N_WORK, _N_INPUT)
         self.compiled = bool(compiled)
         if self.compiled:
@@ -235,29 +238,34 @@ class StationSimulator:
 
     def _integrate(self, method: str, xa0, inputs: np.ndarray, step_s: float) -> np.ndarray:
         """States after each step, (12 + 5) × N, in chunks of at most ``_CHUNK`` steps so that
-        one built ``mapaccum`` serves runs of any length."""
+        one built ``mapaccum`` serves runs of any length. Arguments and results pass through
+        CasADi function buffers (no DM conversion)."""
         n = inputs.shape[0]
-        out, x = [], xa0
+        out = np.empty((xa0.size, n), order="F")
+        ins = np.asfortranarray(inputs.T)
+        dts = np.full((1, n), float(step_s), order="F")
+        x = np.array(xa0, dtype=float)
         for start in range(0, n, _CHUNK):
-            block = inputs[start:start + _CHUNK]
-            traj = self._accumulator(method, block.shape[0])(
-                x, block.T, np.full((1, block.shape[0]), step_s)).full()
-            out.append(traj)
-            x = traj[:, -1]
-        return np.hstack(out)
+            stop = min(n, start + _CHUNK)
+            _call_buffered(self._accumulator(method, stop - start),
+                           [x, ins[:, start:stop], dts[:, start:stop]], [out[:, start:stop]])
+            x = out[:, stop - 1].copy()
+        return out
 
     def _evaluate_outputs(self, *columns: np.ndarray) -> list[np.ndarray]:
         """The output function on every sample, in chunks served by cached maps."""
         n = columns[0].shape[1]
-        parts: list[list[np.ndarray]] = []
+        cols = [np.asfortranarray(c, dtype=float) for c in columns]
+        outs = [np.empty((self.outputs.size1_out(i), n), order="F")
+                for i in range(self.outputs.n_out())]
         for start in range(0, n, _CHUNK):
-            block = [c[:, start:start + _CHUNK] for c in columns]
-            size = block[0].shape[1]
-            key = ("outputs", size)
+            stop = min(n, start + _CHUNK)
+            key = ("outputs", stop - start)
             if key not in self._accumulated:
-                self._accumulated[key] = self.outputs.map(size)
-            parts.append([o.full() for o in self._accumulated[key](*block)])
-        return [np.hstack(group) for group in zip(*parts, strict=True)]
+                self._accumulated[key] = self.outputs.map(stop - start)
+            _call_buffered(self._accumulated[key], [c[:, start:stop] for c in cols],
+                           [o[:, start:stop] for o in outs])
+        return outs
 
     def _accumulator(self, method: str, n_steps: int) -> ca.Function:
         key = (method, n_steps)
@@ -329,6 +337,22 @@ class StationSimulator:
             preload_work_J=work[4])
 
 
+def _call_buffered(fn: ca.Function, args: list[np.ndarray], results: list[np.ndarray]) -> None:
+    """Evaluate ``fn`` reading ``args`` and writing ``results`` in place (column-major numpy
+    views), through a CasADi FunctionBuffer: no DM is built or converted."""
+    flat_args = [np.ravel(a, order="F") for a in args]
+    flat_res = [np.ravel(r, order="F") for r in results]
+    for r, f in zip(results, flat_res, strict=True):
+        if not np.shares_memory(r, f):
+            raise RuntimeError("result views must be column-major contiguous")
+    buf, evaluate = fn.buffer()
+    for i, a in enumerate(flat_args):
+        buf.set_arg(i, memoryview(a))
+    for i, r in enumerate(flat_res):
+        buf.set_res(i, memoryview(r))
+    evaluate()
+
+
 def rk4_step_function(rhs, n_state: int, n_input: int) -> ca.Function:
     """CasADi Function (x, [in_k; in_k+1], dt) → x_k+1: one classical RK4 step of
     ẋ = rhs(x, in(t), in') with the inputs linear in time over the step (in' their constant
@@ -346,7 +370,8 @@ def rk4_step_function(rhs, n_state: int, n_input: int) -> ca.Function:
     k2 = f(x + 0.5 * dt * k1, 0.5)
     k3 = f(x + 0.5 * dt * k2, 0.5)
     k4 = f(x + dt * k3, 1.0)
-    return ca.Function("rk4_step", [x, ends, dt], [x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)])
+    return ca.Function("rk4_step", [x, ends, dt], [x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)],
+                       {"cse": True})
 
 
 def cvodes_step_function(rhs, n_state: int, n_input: int, reltol: float = 1e-10,
