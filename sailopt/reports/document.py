@@ -42,7 +42,10 @@ def _relative_margin(c: dict) -> float:
     if m is None:
         return float("inf")
     lim = c["upper"] if c["upper"] is not None else c["lower"]
-    return m / max(abs(lim), 1e-12) if lim is not None else float("inf")
+    if lim is None:
+        return float("inf")
+    # relative to the limit, or to the value where the limit is zero (e.g. g(x) ≤ 0 rows)
+    return m / max(abs(lim), abs(c["value"]), 1e-12)
 
 
 def _sections(result: dict) -> list[tuple[str, list[str], list[list[str]]]]:
