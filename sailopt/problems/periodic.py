@@ -1,0 +1,585 @@
+"""Periodic power cycles by direct collocation with a free period (issue "Design optimisation",
+part 2; the formulation of awebox's periodic AWE cycles, anchors.md).
+
+The core, :class:`PeriodicCollocation`, takes any ẋ = f(x, u, p, d, t) (:class:`CycleDynamics`):
+states x, controls u piecewise constant over N intervals, parameters p (fixed per solve, the NLP
+parameter), free design variables d (constant over the cycle) and the time t ∈ [0, T] since the
+cycle start. On each interval of length h = T/N the state is the degree-K polynomial through
+X_k0 and the collocation points τ_1…τ_K (``ca.collocation_points``, Radau IIA or Gauss–Legendre);
+the constraints are
+
+* collocation Σ_r C_rj X_kr = h f(X_kj, U_k, p, d, t_kj), j = 1…K;
+* continuity Σ_r D_r X_kr = X_(k+1)0, and for k = N − 1 the periodicity x(T) = x(0);
+* a phase condition ψ(x(0), p) = 0 (autonomous cycles: it removes the time-shift family);
+* path constraints g_lo ≤ g(x, u, p, d) ≤ g_hi at every polynomial node; bounds on x, u, d, T.
+
+The objective maximises the cycle average (1/T)∫₀ᵀ P dt = (1/N) Σ_k Σ_j B_j P(X_kj, …), exact to
+the quadrature order, so it does not divide by the free T. IPOPT with the exact Hessian (CasADi
+AD of the expanded SX graph) solves it; the NLP is built once, and a new wind speed is a new
+parameter value. A returned :class:`OrbitResult` always comes from IPOPT's "Solve_Succeeded";
+anything else raises :class:`~sailopt.errors.NotConvergedError` (the statistics stay in
+``last_stats``).
+
+:class:`PeriodicOrbitProblem` specialises the core to the station (:mod:`sailopt.physics.dynamics`
+or the planar model of :mod:`sailopt.physics.planar`): windage free per interval or given by a
+windage law, constant preloads, steady wind p = [V (m/s), α (rad), l_c (6, m)], objective the
+electrical PTO power Σ η c L̇² (legs module), tilt ≤ β and leg strokes as path constraints.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from sailopt.errors import NotConvergedError
+from sailopt.physics.dynamics import (
+    STATE_NAMES,
+    STATE_SIZE,
+    StationModel,
+    controls_vector,
+    motion_from_state,
+    state_derivative,
+)
+from sailopt.physics.legs import electrical_power_W
+from sailopt.physics.planar import (
+    PLANAR_STATE_NAMES,
+    PLANAR_STATE_SIZE,
+    planar_motion,
+    planar_state_derivative,
+    project_to_plane,
+)
+from sailopt.physics.platform import jacobian, leg_lengths_m
+from sailopt.physics.rotations import downwind_unit_vector
+from sailopt.problems.simulation import (
+    StationSimulator,
+    WindageLaw,
+    downwind_speed_m_s,
+    in_phase_windage_law,
+    simulate_planar,
+    static_equilibrium,
+)
+
+_INF = 1e20  # IPOPT's "no bound" (nlp_lower/upper_bound_inf = ±1e19)
+
+
+def _bounds(name: str, value, n: int, default: float) -> np.ndarray:
+    if value is None:
+        return np.full(n, default)
+    arr = np.asarray(value, dtype=float).ravel()
+    if arr.size == 1:
+        arr = np.full(n, arr[0])
+    if arr.shape != (n,) or np.any(np.isnan(arr)):
+        raise ValueError(f"{name} must be a scalar or {n} numbers (no NaN), got {value!r}")
+    return np.clip(arr, -_INF, _INF)
+
+
+@dataclass(frozen=True)
+class CycleDynamics:
+    """A periodic optimal-control problem's ingredients, all CasADi-compatible callables.
+
+    ``rhs(x, u, p, d, t)`` → ẋ (SI per state); ``power_W(x, u, p, d, t)`` → the power whose cycle
+    average is maximised (W, or any integrand); ``phase(x, p)`` → scalar that must vanish at
+    t = 0 (None: no phase condition, for a cycle whose phase is fixed by a forcing);
+    ``path(x, u, p, d)`` → vector bounded by ``path_lower``/``path_upper``. Bounds default to
+    ±∞. ``time_invariant``: rhs does not depend on t (then, with no controls, the cycle is an
+    autonomous orbit and has the Floquet multiplier 1). ``state_names`` for reports.
+    ``state_scale``/``control_scale``/``design_scale``: nominal magnitudes (units of each
+    entry, default 1): the NLP works in x/scale and divides each state's collocation and
+    continuity rows by its scale, so that IPOPT sees numbers of order one."""
+
+    rhs: Callable
+    power_W: Callable
+    n_state: int
+    n_control: int = 0
+    n_parameter: int = 0
+    n_design: int = 0
+    phase: Callable | None = None
+    path: Callable | None = None
+    path_lower: tuple = ()
+    path_upper: tuple = ()
+    state_lower: tuple | None = None
+    state_upper: tuple | None = None
+    control_lower: tuple | None = None
+    control_upper: tuple | None = None
+    time_invariant: bool = True
+    state_names: tuple = ()
+    state_scale: tuple | None = None
+    control_scale: tuple | None = None
+    design_scale: tuple | None = None
+
+    def __post_init__(self):
+        for name in ("n_state", "n_control", "n_parameter", "n_design"):
+            value = getattr(self, name)
+            low = 1 if name == "n_state" else 0
+            if not (isinstance(value, int) and value >= low):
+                raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+        if not (callable(self.rhs) and callable(self.power_W)):
+            raise ValueError(f"rhs and power_W must be callable, got {self.rhs!r}, "
+                             f"{self.power_W!r}")
+        for name, n in (("state_scale", self.n_state), ("control_scale", self.n_control),
+                        ("design_scale", self.n_design)):
+            scale = getattr(self, name)
+            if scale is not None and not (len(scale) == n and all(
+                    math.isfinite(v) and v > 0 for v in scale)):
+                raise ValueError(f"{name} must be {n} finite numbers > 0, got {scale!r}")
+        if len(self.path_lower) != len(self.path_upper):
+            raise ValueError(f"path_lower and path_upper must have equal lengths, got "
+                             f"{len(self.path_lower)} and {len(self.path_upper)}")
+
+    def scales(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(state, control, design) nominal magnitudes, ones where not given."""
+        return tuple(np.ones(n) if v is None else np.asarray(v, dtype=float) for v, n in (
+            (self.state_scale, self.n_state), (self.control_scale, self.n_control),
+            (self.design_scale, self.n_design)))
+
+    def functions(self) -> dict[str, ca.Function]:
+        """SX functions of rhs, power, phase and path (built once per NLP)."""
+        x = ca.SX.sym("x", self.n_state)
+        u = ca.SX.sym("u", self.n_control)
+        p = ca.SX.sym("p", self.n_parameter)
+        d = ca.SX.sym("d", self.n_design)
+        t = ca.SX.sym("t")
+        out = {"rhs": ca.Function("rhs", [x, u, p, d, t], [self.rhs(x, u, p, d, t)]),
+               "power": ca.Function("power", [x, u, p, d, t], [self.power_W(x, u, p, d, t)])}
+        phase = self.phase(x, p) if self.phase is not None else ca.SX(0, 1)
+        out["phase"] = ca.Function("phase", [x, p], [phase])
+        path = self.path(x, u, p, d) if self.path is not None else ca.SX(0, 1)
+        if path.numel() != len(self.path_lower):
+            raise ValueError(f"path returns {path.numel()} values but {len(self.path_lower)} "
+                             "bounds were given")
+        out["path"] = ca.Function("path", [x, u, p, d], [path])
+        return out
+
+
+@dataclass(frozen=True)
+class CycleGuess:
+    """Initial guess: period (s), samples ``time_s`` (M) in [0, T] of ``states`` (M × n_x),
+    optional ``controls`` (M × n_u, sampled likewise) and ``design`` (n_d)."""
+
+    period_s: float
+    time_s: np.ndarray
+    states: np.ndarray
+    controls: np.ndarray | None = None
+    design: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class OrbitResult:
+    """A converged periodic cycle (IPOPT "Solve_Succeeded").
+
+    ``time_s`` (N + 1) interval boundaries, ``states`` ((N + 1) × n_x; last row = first, the
+    periodicity), ``collocation_time_s``/``collocation_states`` every polynomial node,
+    ``controls`` (N × n_u, piecewise constant), ``design`` (n_d), ``parameters`` (n_p),
+    ``mean_power_W`` the cycle average of the objective integrand, ``iterations`` IPOPT's count,
+    ``wall_s`` solver wall time (s), ``constraint_violation`` max bound/constraint violation
+    (constraint rows in scaled units); ``primal`` the NLP variables (physical units) and
+    ``lam_x``/``lam_g`` IPOPT's multipliers (scaled NLP), kept for warm starts."""
+
+    status: str
+    period_s: float
+    time_s: np.ndarray
+    states: np.ndarray
+    collocation_time_s: np.ndarray
+    collocation_states: np.ndarray
+    controls: np.ndarray
+    design: np.ndarray
+    parameters: np.ndarray
+    mean_power_W: float
+    iterations: int
+    wall_s: float
+    constraint_violation: float
+    primal: np.ndarray = field(repr=False)
+    lam_x: np.ndarray = field(repr=False)
+    lam_g: np.ndarray = field(repr=False)
+
+    @property
+    def converged(self) -> bool:
+        return self.status == "Solve_Succeeded"
+
+
+IPOPT_DEFAULTS = {
+    "print_level": 0, "sb": "yes", "tol": 1e-9, "max_iter": 500,
+    "hessian_approximation": "exact", "linear_solver": "mumps",
+    # the final point is projected into the variable bounds (IPOPT relaxes them by 1e-8)
+    "honor_original_bounds": "yes",
+    # one setting serves cold and warm starts: guesses come from simulations near the cycle,
+    # and a barrier parameter started at IPOPT's 0.1 would throw a warm start away
+    "warm_start_init_point": "yes", "mu_init": 1e-5,
+    "warm_start_bound_push": 1e-9, "warm_start_bound_frac": 1e-9,
+    "warm_start_slack_bound_push": 1e-9, "warm_start_slack_bound_frac": 1e-9,
+    "warm_start_mult_bound_push": 1e-9,
+}
+"""IPOPT options of :class:`PeriodicCollocation` (exact Hessian, MUMPS; a cold start passes
+zero multipliers to the warm-start initialisation)."""
+
+
+class PeriodicCollocation:
+    """The collocation NLP of one :class:`CycleDynamics`, built once (module docstring).
+
+    ``scheme`` "radau" or "legendre"; ``power_scale_W`` divides the objective (IPOPT works best
+    with an objective of order one); ``ipopt_options`` are merged over :data:`IPOPT_DEFAULTS`."""
+
+    def __init__(self, dynamics: CycleDynamics, n_intervals: int = 50, degree: int = 3,
+                 scheme: str = "radau", power_scale_W: float = 1.0,
+                 ipopt_options: dict | None = None):
+        if not isinstance(dynamics, CycleDynamics):
+            raise ValueError(f"dynamics must be a CycleDynamics, got {dynamics!r}")
+        if not (isinstance(n_intervals, int) and n_intervals >= 2):
+            raise ValueError(f"n_intervals must be an integer >= 2, got {n_intervals!r}")
+        if not (isinstance(degree, int) and 1 <= degree <= 9):
+            raise ValueError(f"degree must be an integer in 1…9, got {degree!r}")
+        if scheme not in ("radau", "legendre"):
+            raise ValueError(f"scheme must be 'radau' or 'legendre', got {scheme!r}")
+        if not (math.isfinite(power_scale_W) and power_scale_W > 0):
+            raise ValueError(f"power_scale_W must be finite and > 0, got {power_scale_W!r}")
+        self.dynamics = dynamics
+        self.n_intervals, self.degree, self.scheme = n_intervals, degree, scheme
+        self.tau = np.asarray(ca.collocation_points(degree, scheme))
+        sx, su, sd = dynamics.scales()
+        self._state_scale = sx
+        self._w_scale = np.concatenate([[1.0], sd, np.tile(sx, n_intervals * (degree + 1)),
+                                        np.tile(su, n_intervals)])
+        w_scaled = ca.MX.sym("w", self._w_scale.size)
+        p = ca.MX.sym("p", dynamics.n_parameter)
+        mean_power, g, n_eq = self._expressions(w_scaled * ca.DM(self._w_scale), p)
+        self._mean_power = ca.Function("mean_power", [w_scaled, p], [mean_power])
+        self._g = ca.Function("g", [w_scaled, p], [g])
+        n_nodes = n_intervals * (degree + 1)
+        lo = np.tile(np.asarray(dynamics.path_lower, dtype=float), n_nodes)
+        hi = np.tile(np.asarray(dynamics.path_upper, dtype=float), n_nodes)
+        self._lbg = np.concatenate([np.zeros(n_eq), np.clip(lo, -_INF, _INF)])
+        self._ubg = np.concatenate([np.zeros(n_eq), np.clip(hi, -_INF, _INF)])
+        nlp = {"x": w_scaled, "p": p, "f": -mean_power / power_scale_W, "g": g}
+        options = {"expand": True, "print_time": False,
+                   "ipopt": IPOPT_DEFAULTS | dict(ipopt_options or {})}
+        self._solver = ca.nlpsol("periodic_orbit", "ipopt", nlp, options)
+        self.last_stats: dict = {}
+
+    # --- layout: w = [T; d; Z (n_x × N(K+1), column k(K+1) + r = X_kr); U (n_u × N)] -------------
+
+    def _layout(self):
+        dyn, N, K = self.dynamics, self.n_intervals, self.degree
+        nz = dyn.n_state * N * (K + 1)
+        return 1 + dyn.n_design, nz, dyn.n_control * N
+
+    def node_times(self, period_s: float) -> np.ndarray:
+        """Times (s) of the columns of Z: (k + τ_r)/N · T with τ_0 = 0."""
+        tau = np.concatenate([[0.0], self.tau])
+        k = np.repeat(np.arange(self.n_intervals), self.degree + 1)
+        return period_s * (k + np.tile(tau, self.n_intervals)) / self.n_intervals
+
+    def _expressions(self, w, p):
+        """(mean power, g, number of equality rows) of the physical variables w; every
+        per-point function is mapped over the nodes (one SX function, expanded by nlpsol)."""
+        dyn, N, K = self.dynamics, self.n_intervals, self.degree
+        fn = dyn.functions()
+        head, nz, _ = self._layout()
+        nx, nu = dyn.n_state, dyn.n_control
+        T, d = w[0], w[1:head]
+        Z = ca.reshape(w[head:head + nz], nx, N * (K + 1))
+        U = ca.reshape(w[head + nz:], nu, N)
+        C, D, B = (np.asarray(m) for m in ca.collocation_coeff(list(self.tau)))
+        eye = np.eye(N)
+        n_c, n_n = N * K, N * (K + 1)
+        Xc = Z[:, [k * (K + 1) + j for k in range(N) for j in range(1, K + 1)]]
+        Uc = ca.mtimes(U, ca.DM(np.kron(eye, np.ones((1, K))))) if nu else ca.MX(0, n_c)
+        Un = ca.mtimes(U, ca.DM(np.kron(eye, np.ones((1, K + 1))))) if nu else ca.MX(0, n_n)
+        tc = T * ca.DM(((np.arange(N)[:, None] + self.tau[None, :]) / N).ravel()).T
+        pc, dc = ca.repmat(p, 1, n_c), ca.repmat(d, 1, n_c)
+        slopes = fn["rhs"].map(n_c)(Xc, Uc, pc, dc, tc)
+        # each state's rows in units of its nominal magnitude
+        row_scale = ca.DM(1.0 / self._state_scale)
+        colloc = (ca.mtimes(Z, ca.DM(np.kron(eye, C))) - (T / N) * slopes) \
+            * ca.repmat(row_scale, 1, n_c)
+        ends = ca.mtimes(Z, ca.DM(np.kron(eye, D)))
+        next_starts = Z[:, [((k + 1) % N) * (K + 1) for k in range(N)]]  # k = N−1: periodicity
+        continuity = (ends - next_starts) * ca.repmat(row_scale, 1, N)
+        phase = fn["phase"](Z[:, 0], p)
+        path = fn["path"].map(n_n)(Z, Un, ca.repmat(p, 1, n_n), ca.repmat(d, 1, n_n))
+        power = fn["power"].map(n_c)(Xc, Uc, pc, dc, tc)
+        mean_power = ca.mtimes(power, ca.DM(np.tile(B.ravel(), N) / N))
+        g = ca.vertcat(ca.vec(colloc), ca.vec(continuity), ca.vec(phase), ca.vec(path))
+        return mean_power, g, colloc.numel() + continuity.numel() + phase.numel()
+
+    # --- solving -----------------------------------------------------------------------------
+
+    def _initial_point(self, guess: CycleGuess) -> np.ndarray:
+        dyn = self.dynamics
+        T = float(guess.period_s)
+        if not (math.isfinite(T) and T > 0):
+            raise ValueError(f"guess.period_s must be finite and > 0 s, got {guess.period_s!r}")
+        t = np.asarray(guess.time_s, dtype=float).ravel()
+        xs = np.asarray(guess.states, dtype=float)
+        if xs.shape != (t.size, dyn.n_state) or t.size < 2:
+            raise ValueError(f"guess.states must be {t.size} × {dyn.n_state} (one row per "
+                             f"guess.time_s sample), got shape {xs.shape}")
+        nodes = self.node_times(T)
+        Z = np.column_stack([np.interp(nodes, t, xs[:, i], period=T) for i in range(xs.shape[1])])
+        mid = T * (np.arange(self.n_intervals) + 0.5) / self.n_intervals
+        if dyn.n_control and guess.controls is not None:
+            us = np.asarray(guess.controls, dtype=float).reshape(t.size, dyn.n_control)
+            U = np.column_stack([np.interp(mid, t, us[:, i], period=T)
+                                 for i in range(dyn.n_control)])
+        else:
+            U = np.zeros((self.n_intervals, dyn.n_control))
+        design = np.zeros(dyn.n_design) if guess.design is None else _bounds(
+            "guess.design", guess.design, dyn.n_design, 0.0)
+        return np.concatenate([[T], design, Z.ravel(), U.ravel()])
+
+    def _variable_bounds(self, period_bounds_s, design_lower, design_upper):
+        dyn = self.dynamics
+        t_lo, t_hi = (float(v) for v in period_bounds_s)
+        if not (0 < t_lo <= t_hi < math.inf):
+            raise ValueError(f"period_bounds_s must satisfy 0 < T_min <= T_max < inf (s), got "
+                             f"{period_bounds_s!r}")
+        n_nodes = self.n_intervals * (self.degree + 1)
+        lo = [[t_lo], _bounds("design_lower", design_lower, dyn.n_design, -_INF),
+              np.tile(_bounds("state_lower", dyn.state_lower, dyn.n_state, -_INF), n_nodes),
+              np.tile(_bounds("control_lower", dyn.control_lower, dyn.n_control, -_INF),
+                      self.n_intervals)]
+        hi = [[t_hi], _bounds("design_upper", design_upper, dyn.n_design, _INF),
+              np.tile(_bounds("state_upper", dyn.state_upper, dyn.n_state, _INF), n_nodes),
+              np.tile(_bounds("control_upper", dyn.control_upper, dyn.n_control, _INF),
+                      self.n_intervals)]
+        return np.concatenate(lo), np.concatenate(hi)
+
+    def solve(self, parameters, guess: CycleGuess | OrbitResult, period_bounds_s,
+              design_lower=None, design_upper=None) -> OrbitResult:
+        """Solve for ``parameters`` (n_p) from ``guess``: a :class:`CycleGuess` (cold start, zero
+        multipliers) or a previous :class:`OrbitResult` of this NLP (warm start: its primal
+        point and both multiplier vectors). ``period_bounds_s`` = (T_min, T_max) (s; equal
+        values fix the period); ``design_lower``/``design_upper`` bound d. Raises
+        NotConvergedError unless IPOPT reports Solve_Succeeded."""
+        dyn = self.dynamics
+        p = _bounds("parameters", parameters, dyn.n_parameter, 0.0)
+        if not np.all(np.isfinite(p)):
+            raise ValueError(f"parameters must be finite, got {parameters!r}")
+        lbx, ubx = self._variable_bounds(period_bounds_s, design_lower, design_upper)
+        args = {"p": p, "lbx": lbx / self._w_scale, "ubx": ubx / self._w_scale,
+                "lbg": self._lbg, "ubg": self._ubg}
+        if isinstance(guess, OrbitResult):
+            if guess.primal.shape != lbx.shape or guess.lam_g.shape != self._lbg.shape:
+                raise ValueError("guess is an OrbitResult of a different NLP (sizes differ)")
+            args.update(x0=guess.primal / self._w_scale, lam_x0=guess.lam_x,
+                        lam_g0=guess.lam_g)
+        elif isinstance(guess, CycleGuess):
+            args.update(x0=np.clip(self._initial_point(guess), lbx, ubx) / self._w_scale)
+        else:
+            raise ValueError(f"guess must be a CycleGuess or an OrbitResult, got {guess!r}")
+        start = time.perf_counter()
+        sol = self._solver(**args)
+        wall = time.perf_counter() - start
+        stats = self._solver.stats()
+        self.last_stats = stats
+        status = str(stats.get("return_status", "unknown"))
+        iterations = int(stats.get("iter_count", -1))
+        if status != "Solve_Succeeded":
+            raise NotConvergedError("periodic orbit (IPOPT)", status,
+                                    f"{iterations} iterations, p = {p.tolist()}")
+        return self._result(sol, p, lbx, ubx, status, iterations, wall)
+
+    def _result(self, sol, p, lbx, ubx, status, iterations, wall) -> OrbitResult:
+        dyn, N, K = self.dynamics, self.n_intervals, self.degree
+        head, nz, _ = self._layout()
+        w_scaled = np.asarray(sol["x"]).ravel()
+        w = w_scaled * self._w_scale
+        T = float(w[0])
+        Z = w[head:head + nz].reshape(N * (K + 1), dyn.n_state)
+        starts = Z[:: K + 1]
+        U = w[head + nz:].reshape(N, dyn.n_control)
+        g = np.asarray(self._g(w_scaled, p)).ravel()
+        violation = max(float(np.max(np.maximum(self._lbg - g, g - self._ubg), initial=0.0)),
+                        float(np.max(np.maximum(lbx - w, w - ubx), initial=0.0)))
+        return OrbitResult(
+            status=status, period_s=T, time_s=T * np.arange(N + 1) / N,
+            states=np.vstack([starts, starts[:1]]), collocation_time_s=self.node_times(T),
+            collocation_states=Z, controls=U, design=w[1:head].copy(), parameters=p.copy(),
+            mean_power_W=float(self._mean_power(w_scaled, p)), iterations=iterations, wall_s=wall,
+            constraint_violation=violation, primal=w, lam_x=np.asarray(sol["lam_x"]).ravel(),
+            lam_g=np.asarray(sol["lam_g"]).ravel())
+
+
+# --- the station ------------------------------------------------------------------------------
+
+PLANAR_STATE_SCALE = (0.01, 0.001, 0.05, 0.02, 0.01, 0.1)
+"""Nominal swing magnitudes of the planar state (m, m, rad, m/s, m/s, rad/s) for NLP scaling."""
+STATE_SCALE = (0.01, 0.01, 0.001, 0.05, 0.05, 0.01, 0.02, 0.02, 0.01, 0.1, 0.1, 0.02)
+"""Nominal swing magnitudes of the 12-state (m, rad, m/s, rad/s) for NLP scaling."""
+STATION_PARAMETERS = ("wind_speed_m_s", "wind_direction_rad", *(f"preload_{i + 1}_m"
+                                                                  for i in range(6)))
+
+
+def _station_motion(model, planar_alpha_rad, x):
+    return motion_from_state(x) if planar_alpha_rad is None else planar_motion(planar_alpha_rad, x)
+
+
+def _leg_rates_and_lengths(model, motion):
+    L = leg_lengths_m(model.geometry, motion.p_m, motion.R)
+    J = jacobian(model.geometry, motion.p_m, motion.R)
+    return L, ca.mtimes(J, ca.vertcat(motion.v_m_s, motion.omega_rad_s))
+
+
+def station_cycle_dynamics(model: StationModel, windage_law: WindageLaw | None = None,
+                           planar_alpha_rad: float | None = None,
+                           tilt_max_rad: float = math.radians(10.0)) -> CycleDynamics:
+    """The station as a :class:`CycleDynamics`: the 12-state model (or, with
+    ``planar_alpha_rad``, the planar 6-state model in the plane of that wind direction, then
+    p[1] is ignored), p = [V (m/s), α (rad), l_c (6, m)], control u ∈ [u_min, 1] if
+    ``windage_law`` is None else u = law(model, motion, wind) and no control; power the
+    electrical Σ η_i c_i L̇_i² (W, legs module); phase ψ = v_dw(x(0)) = 0, the downwind speed of
+    the aerodynamic centre (the cycle starts at a turning point); path: the mast tilt ≤
+    ``tilt_max_rad`` (β, seed 000 §3.1: ±10°) as cos(tilt) ≥ cos β (smooth where |φ| is not)
+    and every leg length within [length_min_m, length_max_m] of its LegModel."""
+    if not isinstance(model, StationModel):
+        raise ValueError(f"model must be a StationModel, got {model!r}")
+    if not (math.isfinite(tilt_max_rad) and 0 < tilt_max_rad < 0.5 * math.pi):
+        raise ValueError(f"tilt_max_rad must lie in (0, π/2) rad, got {tilt_max_rad!r}")
+    if planar_alpha_rad is not None:
+        planar_alpha_rad = float(planar_alpha_rad)
+        if not math.isfinite(planar_alpha_rad):
+            raise ValueError(f"planar_alpha_rad must be finite (rad), got {planar_alpha_rad!r}")
+    planar = planar_alpha_rad is not None
+    nx = PLANAR_STATE_SIZE if planar else STATE_SIZE
+    free = windage_law is None
+
+    def windage(x, u, p):
+        if free:
+            return u[0]
+        return windage_law(model, _station_motion(model, planar_alpha_rad, x), p[0:2])
+
+    def rhs(x, u, p, d, t):
+        controls = ca.vertcat(windage(x, u, p), p[2:8])
+        if planar:
+            return planar_state_derivative(model, planar_alpha_rad, x, controls, p[0])
+        return state_derivative(model, x, controls, p[0:2])
+
+    def power(x, u, p, d, t):
+        _, rates = _leg_rates_and_lengths(model, _station_motion(model, planar_alpha_rad, x))
+        return sum(electrical_power_W(leg, rates[i]) for i, leg in enumerate(model.legs))
+
+    def phase(x, p):
+        wind = ca.vertcat(p[0], planar_alpha_rad if planar else p[1])
+        return downwind_speed_m_s(model, _station_motion(model, planar_alpha_rad, x), wind)
+
+    def path(x, u, p, d):
+        motion = _station_motion(model, planar_alpha_rad, x)
+        lengths, _ = _leg_rates_and_lengths(model, motion)
+        return ca.vertcat(motion.R[2, 2], lengths)
+
+    lower = (math.cos(tilt_max_rad), *(leg.length_min_m for leg in model.legs))
+    upper = (1.0, *(min(leg.length_max_m, _INF) for leg in model.legs))
+    return CycleDynamics(
+        rhs=rhs, power_W=power, n_state=nx, n_control=1 if free else 0, n_parameter=8,
+        phase=phase, path=path, path_lower=lower, path_upper=upper,
+        control_lower=(model.windage_min,) if free else None,
+        control_upper=(1.0,) if free else None, time_invariant=True,
+        state_names=PLANAR_STATE_NAMES if planar else STATE_NAMES,
+        state_scale=PLANAR_STATE_SCALE if planar else STATE_SCALE)
+
+
+def _upward_crossings(time_s: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Times (s) where ``values`` crosses zero from below, linearly interpolated."""
+    i = np.nonzero((values[:-1] < 0) & (values[1:] >= 0))[0]
+    frac = values[i] / (values[i] - values[i + 1])
+    return time_s[i] + frac * (time_s[i + 1] - time_s[i])
+
+
+def simulation_guess(dynamics: CycleDynamics, model: StationModel, wind_speed_m_s: float,
+                     wind_direction_rad: float, preloads_m=0.0,
+                     planar_alpha_rad: float | None = None,
+                     windage_law: WindageLaw | None = None, duration_s: float = 90.0,
+                     step_s: float = 0.01, kick_rad_s: float = 0.05) -> CycleGuess:
+    """Initial cycle from a time-domain run: RK4 (:mod:`sailopt.problems.simulation`) with the
+    windage law (default :func:`in_phase_windage_law`) for ``duration_s`` (s) from the static
+    equilibrium plus a tilt-rate kick ``kick_rad_s`` (rad/s); the last cycle between two upward
+    zero crossings of the phase function ψ = v_dw is the guess (period = their distance). If the
+    dynamics has a windage control, its guess is the law's windage along that cycle. Raises
+    NotConvergedError when the run does not oscillate (fewer than two crossings)."""
+    law = windage_law or in_phase_windage_law(0.05)
+    n = int(round(duration_s / step_s))
+    lc = controls_vector(1.0, preloads_m)[1:]
+    x_eq = static_equilibrium(model, lc, wind_speed_m_s, wind_direction_rad)
+    if planar_alpha_rad is None:
+        axis = np.cross([0.0, 0.0, 1.0], downwind_unit_vector(wind_direction_rad))
+        x0 = np.concatenate([x_eq[:9], kick_rad_s * axis])
+        traj = StationSimulator(model, law).simulate(x0, step_s, n, wind_speed_m_s,
+                                                     wind_direction_rad, lc).state
+    else:
+        s0 = project_to_plane(planar_alpha_rad, x_eq)
+        s0[5] = kick_rad_s
+        _, traj = simulate_planar(model, planar_alpha_rad, s0, step_s, n, wind_speed_m_s, lc,
+                                  law)
+    t = step_s * np.arange(n + 1)
+    wind = np.array([wind_speed_m_s, wind_direction_rad])
+    x = ca.SX.sym("x", dynamics.n_state)
+    motion = _station_motion(model, planar_alpha_rad, x)
+    along = ca.Function("phase_and_windage", [x], [downwind_speed_m_s(model, motion, wind),
+                                                   law(model, motion, wind)]).map(n + 1)
+    v_dw, u = (np.asarray(a).ravel() for a in along(traj.T))
+    crossings = _upward_crossings(t, v_dw)
+    if crossings.size < 2:
+        raise NotConvergedError("initial guess", "the simulated motion does not oscillate",
+                                f"V = {wind_speed_m_s} m/s over {duration_s} s")
+    t_a, t_b = crossings[-2], crossings[-1]
+    keep = (t >= t_a) & (t <= t_b)
+    return CycleGuess(period_s=float(t_b - t_a), time_s=t[keep] - t_a, states=traj[keep],
+                      controls=u[keep, None] if dynamics.n_control else None)
+
+
+class PeriodicOrbitProblem:
+    """The station's power cycle NLP (:func:`station_cycle_dynamics` on
+    :class:`PeriodicCollocation`), built once; :meth:`solve` per wind speed.
+
+    ``windage_law`` None: windage free per interval in [u_min, 1]; else the law fixes it (then
+    the orbit is an autonomous limit cycle and the NLP only locates it). ``period_bounds_s``
+    (s) bound the free period; ``power_scale_W`` scales the objective; ``guess_duration_s``
+    the simulation that makes a cold guess."""
+
+    def __init__(self, model: StationModel, n_intervals: int = 50, degree: int = 3,
+                 windage_law: WindageLaw | None = None, scheme: str = "radau",
+                 planar_alpha_rad: float | None = None, tilt_max_rad: float = math.radians(10.0),
+                 period_bounds_s=(1.0, 10.0), power_scale_W: float = 10.0,
+                 guess_duration_s: float = 90.0, ipopt_options: dict | None = None):
+        self.model = model
+        self.windage_law = windage_law
+        self.planar_alpha_rad = planar_alpha_rad
+        self.period_bounds_s = tuple(float(v) for v in period_bounds_s)
+        self.guess_duration_s = float(guess_duration_s)
+        self.dynamics = station_cycle_dynamics(model, windage_law, planar_alpha_rad, tilt_max_rad)
+        self.collocation = PeriodicCollocation(self.dynamics, n_intervals, degree, scheme,
+                                               power_scale_W, ipopt_options)
+
+    def parameters(self, wind_speed_m_s: float, wind_direction_rad: float,
+                   preloads_m=0.0) -> np.ndarray:
+        """p = [V (m/s), α (rad), l_c (6, m)], checked."""
+        V, alpha = float(wind_speed_m_s), float(wind_direction_rad)
+        if not (math.isfinite(V) and V >= 0):
+            raise ValueError(f"wind_speed_m_s must be finite and >= 0 m/s, got {wind_speed_m_s!r}")
+        if self.planar_alpha_rad is not None and abs(math.remainder(
+                alpha - self.planar_alpha_rad, 2 * math.pi)) > 1e-12:
+            raise ValueError(f"wind_direction_rad must equal the planar model's direction "
+                             f"{self.planar_alpha_rad} rad, got {wind_direction_rad!r}")
+        return np.concatenate([[V, alpha], controls_vector(1.0, preloads_m)[1:]])
+
+    def initial_guess(self, wind_speed_m_s: float, wind_direction_rad: float,
+                      preloads_m=0.0) -> CycleGuess:
+        """:func:`simulation_guess` for this problem."""
+        self.parameters(wind_speed_m_s, wind_direction_rad, preloads_m)
+        return simulation_guess(self.dynamics, self.model, wind_speed_m_s, wind_direction_rad,
+                                preloads_m, self.planar_alpha_rad, self.windage_law,
+                                self.guess_duration_s)
+
+    def solve(self, wind_speed_m_s: float, wind_direction_rad: float,
+              guess: CycleGuess | OrbitResult | None = None, preloads_m=0.0) -> OrbitResult:
+        """The cycle at steady wind V (m/s), direction α (rad) and constant preloads (m): cold
+        from a simulation (``guess`` None) or a given CycleGuess, warm from an OrbitResult
+        (e.g. the neighbouring wind speed's). Raises NotConvergedError unless IPOPT succeeds."""
+        p = self.parameters(wind_speed_m_s, wind_direction_rad, preloads_m)
+        if guess is None:
+            guess = self.initial_guess(wind_speed_m_s, wind_direction_rad, preloads_m)
+        return self.collocation.solve(p, guess, self.period_bounds_s)
