@@ -39,6 +39,13 @@ def _bench_qp(quick: bool) -> dict:
     return bench_preload_qp(n_steps=1000 if quick else 10000, seed=0)
 
 
+@benchmark("periodic_orbit_growth")
+def _bench_periodic(quick: bool) -> dict:
+    from .problems.periodic_bench import bench_periodic_growth
+
+    return bench_periodic_growth((25, 50) if quick else (50, 100, 200, 400))
+
+
 def machine_info() -> dict:
     import casadi
 
