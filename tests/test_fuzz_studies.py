@@ -6,6 +6,7 @@ marker runs 10,000 (``pytest -m fuzz``)."""
 import contextlib
 import io
 import math
+import os
 from pathlib import Path
 
 import pytest
@@ -142,7 +143,8 @@ def mutated_sizing(draw):
     return data
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=int(os.environ.get("SAILOPT_FUZZ_RUNS", "40")), deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(mutated_sizing())
 def test_accepted_mutations_run_and_rejected_ones_leave_nothing(tmp_path, data):
     study = tmp_path / "m.yaml"

@@ -7,7 +7,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from .base import Finite, Fraction, NonNegative, Positive, Strict
+from .base import Finite, Fraction, Length, NonNegative, Positive, Strict
 from .site import SiteConfig
 from .station import AeroConfig, PlatformConfig
 
@@ -15,9 +15,9 @@ from .station import AeroConfig, PlatformConfig
 class SimSailConfig(Strict):
     """The torus sail(s), all of one size and lumped at the aerodynamic centre (m)."""
 
-    outer_diameter_m: Positive = 6.0
+    outer_diameter_m: Length = 6.0
     inner_diameter_m: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 1.5
-    section_height_m: Positive = 0.84
+    section_height_m: Length = 0.84
     crest_position: Annotated[float, Field(gt=0, lt=1, allow_inf_nan=False)] = 0.3
     n_sails: Annotated[int, Field(ge=1, le=64)] = 1
 
@@ -28,16 +28,16 @@ class MaterialsConfig(Strict):
 
     sail_areal_density_kg_m2: Positive = 0.4
     sail_gas_density_kg_m3: NonNegative = 1.225
-    mast_outer_diameter_m: Positive = 0.16
-    mast_wall_m: Positive = 0.005
+    mast_outer_diameter_m: Length = 0.16
+    mast_wall_m: Length = 0.005
     mast_density_kg_m3: Positive = 2700.0
     platform_mass_kg: Positive = 40.0
     tip_mass_kg: NonNegative = 5.0
 
 
 class SimWorkingBodyConfig(Strict):
-    mast_length_m: Positive = 10.0
-    aero_centre_height_m: Positive | None = None  # default: the mast top
+    mast_length_m: Length = 10.0
+    aero_centre_height_m: Length | None = None  # default: the mast top
 
 
 class LegsConfig(Strict):

@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from .base import Finite, Positive, Strict
+from .base import Finite, Length, Positive, Strict
 
 IEC_CLASSES = ("I", "II", "III", "IV")
 
@@ -17,8 +17,8 @@ class ShearConfig(Strict):
 
     law: Literal["power", "log"] = "power"
     exponent: Finite = Field(default=1.0 / 7.0, ge=0.0, le=1.0)
-    roughness_m: Positive = 0.03
-    reference_height_m: Positive = 10.0
+    roughness_m: Length = 0.03
+    reference_height_m: Length = 10.0
 
 
 class WindDistributionConfig(Strict):

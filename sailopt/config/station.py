@@ -6,7 +6,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from .base import Finite, Fraction, NonNegative, Positive, Strict
+from .base import Finite, Fraction, Length, NonNegative, Positive, Strict
 
 LegPair = Annotated[list[Annotated[int, Field(ge=0, le=5)]], Field(min_length=2, max_length=2)]
 
@@ -19,11 +19,11 @@ class SailConfig(Strict):
     as a fraction of the radial chord (sets the breakdown angle, seed 001 §3)."""
 
     proportions: Literal["tunnel_500mm", "tunnel_450mm", "tunnel_400mm", "custom"] = "tunnel_500mm"
-    outer_diameter_m: Positive | None = None
+    outer_diameter_m: Length | None = None
     inner_diameter_m: Annotated[float, Field(ge=0, allow_inf_nan=False)] | None = None
-    section_height_m: Positive | None = None
+    section_height_m: Length | None = None
     crest_position: Annotated[float, Field(gt=0, lt=1, allow_inf_nan=False)] = 0.3
-    max_outer_diameter_m: Positive = 8.0
+    max_outer_diameter_m: Length = 8.0
     area_kind: Literal["frontal", "planform"] = "frontal"
     max_sails: Annotated[int, Field(ge=1, le=64)] = 32
 
@@ -68,9 +68,9 @@ class WorkingBodyConfig(Strict):
     mast from the upper-platform centroid; the papers give neither, so they are assumptions."""
 
     mass_kg: Positive = 120.0
-    mast_length_m: Positive = 10.0
-    mass_centre_height_m: Positive = 5.0
-    aero_centre_height_m: Positive | None = None  # default: the mast top
+    mast_length_m: Length = 10.0
+    mass_centre_height_m: Length = 5.0
+    aero_centre_height_m: Length | None = None  # default: the mast top
 
 
 class PlatformConfig(Strict):
@@ -78,15 +78,15 @@ class PlatformConfig(Strict):
     one), the upper triangle's home yaw, and the legs. ``legs``: ``octahedral`` (the default 3-3 cycle)
     or six [lower, upper] node-index pairs (A=0, B=1, C=2)."""
 
-    a_m: Positive = 1.2
-    b_m: Positive = 2.0
-    height_m: Positive = 1.0
+    a_m: Length = 1.2
+    b_m: Length = 2.0
+    height_m: Length = 1.0
     home_yaw_deg: Finite = 60.0
     legs: Literal["octahedral"] | Annotated[list[LegPair], Field(min_length=6, max_length=6)] = (
         "octahedral"
     )
-    leg_length_min_m: Positive = 0.5
-    leg_length_max_m: Positive = 3.0
+    leg_length_min_m: Length = 0.5
+    leg_length_max_m: Length = 3.0
     leg_force_rating_N: Positive = 20000.0
     condition_number_max: Annotated[float, Field(gt=1, allow_inf_nan=False)] = 50.0
 

@@ -6,7 +6,8 @@ from typing import Annotated, Literal
 
 from pydantic import Field
 
-from .base import Fraction, Name, Positive, Strict
+from .base import Fraction, Length, Name, Positive, Strict
+from .design import DesignStudyFields
 from .simulate import ControllerConfig, SimulateStudyFields, SweepConfig
 from .site import SiteConfig
 from .station import AeroConfig, PlatformConfig, SailConfig, WorkingBodyConfig
@@ -64,7 +65,7 @@ class SeedCase(Strict):
     wind_speed_m_s: Positive = 3.0
     min_wind_speed_m_s: Positive = 2.5
     mass_kg: Positive = 120.0
-    mast_length_m: Positive = 10.0
+    mast_length_m: Length = 10.0
     claimed_swing_power_W: Positive = 1290.0
     claimed_omega_rad_s: Positive = 0.3
     claimed_breakdown_angle_deg: Positive = 10.0
@@ -78,13 +79,13 @@ class SeedAssumptions(Strict):
     the number of impulse steps n of seed 001 eq. 6."""
 
     J_SX_kg_m2: Positive = 1000.0
-    L_s_m: Positive = 5.0
+    L_s_m: Length = 5.0
     lever_OrOc_m: Annotated[float, Field(ge=-100, le=100, allow_inf_nan=False)] = 0.0
     lever_OrOs_m: Annotated[float, Field(ge=-100, le=100, allow_inf_nan=False)] = 5.0
     c_A: Annotated[float, Field(ge=-5, le=5, allow_inf_nan=False)] = 1.5
     c_W: Annotated[float, Field(ge=0, le=5, allow_inf_nan=False)] = 1.24
     pulsation_period_s: Positive = 4.0
-    stage2_stroke_m: Positive = 0.3
+    stage2_stroke_m: Length = 0.3
     stage2_damping_N_s_m: Annotated[float, Field(ge=0, allow_inf_nan=False)] = 0.0
     stage1_steps: Annotated[int, Field(ge=2, le=100000)] = 200
 
@@ -116,7 +117,12 @@ class ControlStudy(StudyCommon, SimulateStudyFields):
     sweep: SweepConfig = SweepConfig()
 
 
+class DesignStudy(StudyCommon, DesignStudyFields):
+    """The quasi-static design NLP (IPOPT) with its sensitivities and physics audit."""
+
+
 STUDY_KINDS: dict[str, type[StudyCommon]] = {
+    "design": DesignStudy,
     "control": ControlStudy,
     "simulate": SimulateStudy,
     "sizing": SizingStudy,

@@ -1,0 +1,143 @@
+"""Fields of the ``design`` study kind: bounds and start of every design variable, wind bins,
+objective, limits and the model's constants (the class itself is built in config/studies.py)."""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+from pydantic import Field, model_validator
+
+from .base import Fraction, Length, NonNegative, Positive, Strict
+from .site import SiteConfig
+
+Bound = Annotated[list[Annotated[float, Field(ge=0, allow_inf_nan=False)]],
+                  Field(min_length=2, max_length=2)]
+
+
+class DesignBounds(Strict):
+    """[lower, upper] of every decision variable (SI: m, N/m, N·s/m, N, m/rad, rad, -)."""
+
+    outer_diameter_m: Bound = [2.0, 8.0]
+    inner_diameter_m: Bound = [0.3, 2.5]
+    section_height_m: Bound = [0.3, 1.0]
+    mast_length_m: Bound = [4.0, 12.0]
+    upper_side_m: Bound = [0.6, 2.0]
+    lower_side_m: Bound = [1.0, 3.0]
+    platform_height_m: Bound = [0.5, 2.0]
+    stiffness_N_m: Bound = [1.0e3, 1.0e6]
+    damping_N_s_m: Bound = [1.0, 1.0e5]
+    leg_force_static_N: Bound = [0.0, 1.0e6]
+    leg_rate_max_m_rad: Bound = [0.0, 20.0]
+    windage: Bound = [0.1, 1.0]
+    preload_m: Bound = [0.0, 0.3]
+
+    @model_validator(mode="after")
+    def _ordered(self):
+        for name in type(self).model_fields:
+            lo, hi = getattr(self, name)
+            if lo > hi:
+                raise ValueError(f"{name}: lower {lo} exceeds upper {hi}")
+        if self.windage[1] > 1.0:
+            raise ValueError(f"windage: upper {self.windage[1]} exceeds 1")
+        return self
+
+
+class DesignStart(Strict):
+    """Initial guess of the design variables (SI); bin variables start from the model."""
+
+    outer_diameter_m: Length = 5.0
+    inner_diameter_m: Length = 1.26
+    section_height_m: Length = 0.7
+    mast_length_m: Length = 10.0
+    upper_side_m: Length = 1.2
+    lower_side_m: Length = 2.0
+    platform_height_m: Length = 1.0
+    stiffness_N_m: Positive = 2.0e4
+    damping_N_s_m: Positive = 500.0
+    leg_force_design_N: Positive = 1.0e5
+    leg_force_static_N: Positive = 1.0e4
+    leg_rate_max_m_rad: Positive = 2.0
+
+
+class DesignLimits(Strict):
+    """Limits: leg stroke window (m), leg force rating (N), spring stroke (m), condition number,
+    cost budget (cost units), minimum AEP (J), moving mass (kg), tilt limit β (deg), the IEC
+    61400-2 load safety factor on the survival load and the folded-sail fraction of area."""
+
+    leg_length_min_m: Length = 0.5
+    leg_length_max_m: Length = 3.0
+    leg_force_rating_N: Positive = 2.0e5
+    spring_stroke_m: Length = 0.3
+    condition_number_max: Annotated[float, Field(gt=1, allow_inf_nan=False)] = 100.0
+    cost_budget: Positive = 5000.0
+    aep_min_J: NonNegative = 0.0
+    mass_max_kg: Positive = 1000.0
+    tilt_deg: Annotated[float, Field(gt=0, le=30, allow_inf_nan=False)] = 10.0
+    load_safety_factor: Annotated[float, Field(ge=1, le=5, allow_inf_nan=False)] = 1.35
+
+    @model_validator(mode="after")
+    def _window(self):
+        if self.leg_length_min_m >= self.leg_length_max_m:
+            raise ValueError("leg_length_min_m must be below leg_length_max_m")
+        return self
+
+
+class WindBins(Strict):
+    """IEC 61400-12-1 bins: centres from ``first_m_s`` to ``last_m_s`` every ``width_m_s``, at
+    the shear reference height; the last bin is also the wind of the quasi-static pose loads."""
+
+    first_m_s: Positive = 1.0
+    last_m_s: Annotated[float, Field(gt=0, le=40, allow_inf_nan=False)] = 12.0
+    width_m_s: Positive = 0.5
+
+    @model_validator(mode="after")
+    def _count(self):
+        n = (self.last_m_s - self.first_m_s) / self.width_m_s
+        if n < 1 or n > 200 or abs(n - round(n)) > 1e-9:
+            raise ValueError("last_m_s - first_m_s must be 1 to 200 whole bin widths")
+        return self
+
+    def speeds(self) -> tuple[float, ...]:
+        n = round((self.last_m_s - self.first_m_s) / self.width_m_s)
+        return tuple(self.first_m_s + self.width_m_s * i for i in range(n + 1))
+
+
+class DesignModelConfig(Strict):
+    """Model constants (ModelConstants of problems/design_model.py)."""
+
+    crest_position: Annotated[float, Field(gt=0, lt=1, allow_inf_nan=False)] = 0.3
+    zero_drag_coefficient: NonNegative = 0.05
+    oswald_efficiency: Fraction = 0.8
+    sail_areal_mass_kg_m2: Positive = 1.5
+    mast_linear_mass_kg_m: Positive = 8.0
+    platform_mass_kg: Positive = 40.0
+    vented_windage: Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)] = 0.1
+    generator_efficiency: Fraction = 0.9
+    friction_N: NonNegative = 5.0
+    folded_area_fraction: Fraction = 0.1
+    folded_drag_coefficient: Positive = 1.2
+    cost_per_area_m2: NonNegative = 20.0
+    cost_per_mass_kg: NonNegative = 5.0
+    cost_per_leg_kJ: NonNegative = 1.0
+
+
+class DesignStudyFields(Strict):
+    """Quasi-static design NLP: maximise AEP (or minimise the cost proxy or the peak leg force)
+    over sail, mast, platform, springs, PTO and the per-bin schedule."""
+
+    kind: Literal["design"]
+    site: SiteConfig = SiteConfig()
+    objective: Literal["aep", "cost", "peak_leg_force"] = "aep"
+    n_sails: Annotated[list[Annotated[int, Field(ge=1, le=8)]],
+                       Field(min_length=1, max_length=8)] = [1]
+    n_wind_directions: Annotated[int, Field(ge=3, le=36)] = 6
+    bins: WindBins = WindBins()
+    bounds: DesignBounds = DesignBounds()
+    start: DesignStart = DesignStart()
+    limits: DesignLimits = DesignLimits()
+    model: DesignModelConfig = DesignModelConfig()
+
+    @property
+    def tilt_rad(self) -> float:
+        return math.radians(self.limits.tilt_deg)

@@ -1,0 +1,619 @@
+"""The quasi-static design NLP (IPOPT, exact derivatives), built once per structure and re-solved.
+
+Structure (:class:`DesignSpec`: n_sails, wind bins, distribution kind, tilt limit β, wind
+directions sampled, objective, model constants) fixes the CasADi graph; the site (ρ, the
+distribution's parameters, the survival wind and load factor) enters as the parameter vector p;
+limits and variable bounds enter as lbx/ubx/lbg/ubg. So a sweep re-solves the same solver object,
+warm-started from x0, lam_x0, lam_g0 with IPOPT's ``warm_start_init_point``.
+
+Variables (physical units, scaled by the nominal values of :data:`DESIGN_VARIABLES`): D, d, h,
+mast length, platform a, b, H, spring k (common), PTO damping c (per leg), the leg design force
+F_des (the rating used), the static leg-force envelope F_qs, the largest tilt leg rate
+G ≥ |∂L_i/∂φ| (m/rad); per bin the amplitude β_j, windage u_j and preload s_j. Constraint rows
+are divided by a stated unit scale and every row has a name (:attr:`DesignNLP.row_names`).
+Physics: :mod:`sailopt.problems.design_model`.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+
+import casadi as ca
+import numpy as np
+
+from sailopt import backend as bk
+from sailopt.errors import NotConvergedError
+from sailopt.physics import sail as sailmod
+from sailopt.physics import wind
+from sailopt.physics.body import GRAVITY_M_S2
+from sailopt.physics.rotations import tilt_rotation
+
+from . import design_model as dm
+
+# name, unit, nominal value (the scale of the NLP variable)
+DESIGN_VARIABLES = (
+    ("outer_diameter_m", "m", 5.0), ("inner_diameter_m", "m", 1.0),
+    ("section_height_m", "m", 0.5), ("mast_length_m", "m", 10.0), ("upper_side_m", "m", 1.0),
+    ("lower_side_m", "m", 2.0), ("platform_height_m", "m", 1.0),
+    ("stiffness_N_m", "N/m", 1e5), ("damping_N_s_m", "N·s/m", 1e3),
+    ("leg_force_design_N", "N", 1e5), ("leg_force_static_N", "N", 1e4),
+    ("leg_rate_max_m_rad", "m/rad", 1.0),
+)
+BIN_VARIABLES = (("amplitude_rad", "rad", 0.1), ("windage", "-", 1.0), ("preload_m", "m", 0.05))
+PARAMETERS = ("air_density_kg_m3", "distribution_1", "distribution_2", "survival_wind_m_s",
+              "load_factor")
+LIMITS = ("leg_length_min_m", "leg_length_max_m", "spring_stroke_m", "condition_number_max",
+          "cost_budget", "aep_min_J", "mass_max_kg")
+OBJECTIVES = ("aep", "cost", "peak_leg_force")
+SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+AEP_SCALE_J = 1e8
+COST_SCALE = 1e4
+FORCE_SCALE_N = 1e5
+_FORCE_ROW_N = 1e4
+_WORK_ROW_J = 100.0
+
+
+@dataclass(frozen=True)
+class DesignSpec:
+    """What fixes the NLP's graph. ``distribution``: "rayleigh" (p: mean, unused) or "weibull"
+    (p: scale m/s, shape); ``tilt_limit_rad`` the study's β (poses sampled at ±β);
+    ``operating_wind_max_m_s`` the wind of the quasi-static pose loads (sail open)."""
+
+    n_sails: int
+    bin_speeds_m_s: tuple[float, ...]
+    tilt_limit_rad: float
+    distribution: str = "rayleigh"
+    n_alpha: int = 6
+    objective: str = "aep"
+    operating_wind_max_m_s: float | None = None
+    constants: dm.ModelConstants = dm.ModelConstants()
+    hours_per_year: float = 8760.0
+
+    def __post_init__(self):
+        if isinstance(self.n_sails, bool) or not isinstance(self.n_sails, int) or self.n_sails < 1:
+            raise ValueError(f"n_sails must be an integer >= 1, got {self.n_sails!r}")
+        v = np.asarray(self.bin_speeds_m_s, dtype=float)
+        if v.size < 2 or not np.all(np.isfinite(v)) or v[0] <= 0 or np.any(np.diff(v) <= 0):
+            raise ValueError(f"bin_speeds_m_s must be >= 2 increasing speeds > 0 m/s, got {v}")
+        if not 0.0 < self.tilt_limit_rad < 0.5 * math.pi:
+            raise ValueError(f"tilt_limit_rad must lie in (0, π/2), got {self.tilt_limit_rad!r}")
+        if self.distribution not in ("rayleigh", "weibull"):
+            raise ValueError(f"distribution must be 'rayleigh' or 'weibull', got "
+                             f"{self.distribution!r}")
+        if self.objective not in OBJECTIVES:
+            raise ValueError(f"objective must be one of {OBJECTIVES}, got {self.objective!r}")
+        if isinstance(self.n_alpha, bool) or not isinstance(self.n_alpha, int) or self.n_alpha < 3:
+            raise ValueError(f"n_alpha must be an integer >= 3, got {self.n_alpha!r}")
+
+    @property
+    def n_bins(self) -> int:
+        return len(self.bin_speeds_m_s)
+
+    @property
+    def alphas_rad(self) -> list[float]:
+        return [2.0 * math.pi * i / self.n_alpha for i in range(self.n_alpha)]
+
+
+@dataclass
+class DesignSolution:
+    """One solve. ``status``: "optimal", "infeasible" or "not_converged"; ``x`` the physical
+    variables; ``rows`` (name, value, lower, upper, unit) of every constraint at ``x``."""
+
+    status: str
+    return_status: str
+    iterations: int
+    wall_time_s: float
+    objective_value: float
+    x: np.ndarray
+    x_names: list[str]
+    lam_x: np.ndarray
+    lam_g: np.ndarray
+    x_scaled: np.ndarray
+    rows: list[tuple[str, float, float, float, str]]
+    outputs: dict[str, np.ndarray]
+    sensitivities: list[dict] = field(default_factory=list)
+    stages: list[dict] = field(default_factory=list)
+    n_sails: int = 1
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "optimal"
+
+    def value(self, name: str) -> float:
+        return float(self.x[self.x_names.index(name)])
+
+    def violations(self, tol: float = 1e-6) -> list[tuple[str, float]]:
+        """(name, violation in the row's unit), largest relative first."""
+        out = []
+        for name, v, lo, hi, _unit in self.rows:
+            scale = max(1.0, abs(lo) if math.isfinite(lo) else 0.0,
+                        abs(hi) if math.isfinite(hi) else 0.0)
+            excess = max(lo - v, v - hi, 0.0)
+            if excess > tol * scale:
+                out.append((name, excess, excess / scale))
+        return [(n, e) for n, e, _ in sorted(out, key=lambda t: -t[2])]
+
+
+class _Rows:
+    def __init__(self):
+        self.names, self.exprs, self.lower, self.upper, self.units, self.scales = ([] for _ in
+                                                                                   range(6))
+
+    def add(self, name, expr, lower, upper, unit, scale):
+        self.names.append(name)
+        self.exprs.append(expr)
+        self.lower.append(lower)
+        self.upper.append(upper)
+        self.units.append(unit)
+        self.scales.append(float(scale))
+
+
+def _variable_names(spec: DesignSpec) -> list[str]:
+    names = [n for n, _, _ in DESIGN_VARIABLES]
+    for j in range(spec.n_bins):
+        names += [f"bin{j}_{n}" for n, _, _ in BIN_VARIABLES]
+    return names
+
+
+def _variable_scales(spec: DesignSpec) -> np.ndarray:
+    return np.array([s for _, _, s in DESIGN_VARIABLES]
+                    + [s for _ in range(spec.n_bins) for _, _, s in BIN_VARIABLES])
+
+
+def _wrench(force, moment_arm_aero, f_aero, weight_arm, weight):
+    return ca.vertcat(force, ca.cross(moment_arm_aero, f_aero) + ca.cross(weight_arm, weight))
+
+
+def build_expressions(spec: DesignSpec, x, p):
+    """(rows, outputs, objective parts) of the model at physical variables x and parameters p."""
+    k = spec.constants
+    D, d, h, Lm, a, b, H, kk, c, F_des, F_qs, G = (x[i] for i in range(len(DESIGN_VARIABLES)))
+    nb = len(DESIGN_VARIABLES)
+    beta = [x[nb + 3 * j] for j in range(spec.n_bins)]
+    u = [x[nb + 3 * j + 1] for j in range(spec.n_bins)]
+    s = [x[nb + 3 * j + 2] for j in range(spec.n_bins)]
+    rho, dist1, dist2, v_surv, gamma = (p[i] for i in range(len(PARAMETERS)))
+    n = spec.n_sails
+    rows = _Rows()
+
+    area = n * sailmod.planform_area_m2(D, d)
+    ar = sailmod.aspect_ratio(D, d)
+    beta_m = dm.breakdown_angle_rad(D, d, h, k.crest_position)
+    m, l_cm, inertia = dm.mass_properties(n, D, d, h, Lm, k)
+    arm = Lm - l_cm
+    z_sail = H + Lm
+    home = ca.vertcat(0.0, 0.0, H)
+    J0, L0 = dm.jacobian_and_lengths(a, b, home, np.eye(3), k.home_yaw_rad)
+    sum_g2, sum_abs_g = 0.0, 0.0
+    for al in spec.alphas_rad:
+        g = dm.tilt_leg_rates(J0, l_cm, al)
+        sum_g2 = sum_g2 + ca.sumsqr(g) / spec.n_alpha
+        sum_abs_g = sum_abs_g + ca.sum1(bk.smooth_abs(g, 1e-4)) / spec.n_alpha
+        for i in range(6):
+            rows.add(f"tilt leg rate bound, leg {i + 1}, alpha {math.degrees(al):.0f} deg",
+                     ca.vertcat(g[i] - G, -g[i] - G), -ca.inf, 0.0, "m/rad", 1.0)
+    g_norm = ca.sqrt(sum_g2)
+    K_phi = dm.tilt_stiffness_Nm_rad(kk, sum_g2, m, l_cm, l_cm)
+    omega = ca.sqrt(K_phi / inertia)
+    c_phi = c * sum_g2
+    friction_per_rad = 4.0 * k.friction_N * sum_abs_g
+
+    powers, outs = [], {key: [] for key in (
+        "wind_at_sail_m_s", "power_W", "power_raw_W", "drag_bound_W", "drag_coefficient_max",
+        "work_open_J", "work_vented_J", "work_friction_J", "work_pto_J", "mean_moment_Nm",
+        "mean_sail_speed_m_s", "preload_target_m", "leg_force_swing_N", "spring_deflection_m")}
+    for j, v in enumerate(spec.bin_speeds_m_s):
+        v_sail = dm.wind_at_height_m_s(float(v), z_sail, k)
+        cyc = dm.cycle(v_sail, beta[j], u[j], rho, area, arm, omega, c_phi, friction_per_rad,
+                       ar, beta_m, k)
+        powers.append(cyc.power_W)
+        deflection = G * (beta[j] + s[j] / g_norm)
+        swing = kk * deflection + c * G * beta[j] * omega
+        target = g_norm * cyc.mean_moment_Nm / K_phi
+        tag = f"bin {v:g} m/s"
+        rows.add(f"{tag}: amplitude within breakdown angle", beta[j] - beta_m, -ca.inf, 0.0,
+                 "rad", 0.01)
+        rows.add(f"{tag}: PTO + friction work within wind work",
+                 cyc.work_pto_J + cyc.work_friction_J - cyc.work_open_J + cyc.work_vented_J,
+                 -ca.inf, 0.0, "J", _WORK_ROW_J)
+        rows.add(f"{tag}: preload centres the swing", s[j] - target, 0.0, 0.0, "m", 0.01)
+        rows.add(f"{tag}: spring deflection within stroke", deflection, -ca.inf,
+                 "spring_stroke_m", "m", 0.1)
+        rows.add(f"{tag}: leg force (static + swing) within design force",
+                 F_qs + swing - F_des, -ca.inf, 0.0, "N", _FORCE_ROW_N)
+        for key, val in (("wind_at_sail_m_s", v_sail), ("power_W", cyc.power_W),
+                         ("power_raw_W", cyc.power_raw_W), ("drag_bound_W", cyc.drag_bound_W),
+                         ("drag_coefficient_max", cyc.drag_coefficient_max),
+                         ("work_open_J", cyc.work_open_J), ("work_vented_J", cyc.work_vented_J),
+                         ("work_friction_J", cyc.work_friction_J),
+                         ("work_pto_J", cyc.work_pto_J), ("mean_moment_Nm", cyc.mean_moment_Nm),
+                         ("mean_sail_speed_m_s", cyc.mean_sail_speed_m_s),
+                         ("preload_target_m", target), ("leg_force_swing_N", swing),
+                         ("spring_deflection_m", deflection)):
+            outs[key].append(val)
+    power = ca.vertcat(*powers)
+    if spec.distribution == "rayleigh":
+        def cdf(v):
+            return wind.rayleigh_cdf(v, dist1)
+    else:
+        def cdf(v):
+            return 0.0 * dist1 if v == 0.0 else wind.weibull_cdf(v, dist1, dist2)
+    aep = wind.aep_method_of_bins_J(np.asarray(spec.bin_speeds_m_s), power, cdf,
+                                    spec.hours_per_year)
+
+    weight = ca.vertcat(0.0, 0.0, -m * GRAVITY_M_S2)
+    v_op = float(spec.operating_wind_max_m_s or spec.bin_speeds_m_s[-1])
+    v_op_sail = dm.wind_at_height_m_s(v_op, z_sail, k)
+    poses = [(0.0, 0.0)] + [(al, sg * spec.tilt_limit_rad) for al in spec.alphas_rad
+                            for sg in (1.0, -1.0)]
+    for al, phi in poses:
+        R = tilt_rotation(al, phi)
+        pos = dm.tilt_position_m(H, l_cm, R)
+        J, L = dm.jacobian_and_lengths(a, b, pos, R, k.home_yaw_rad)
+        cl, cd = dm.ring_wing_coefficients(phi, ar, beta_m, k)
+        q = 0.5 * rho * v_op_sail**2 * area
+        down = ca.DM([-math.sin(al), math.cos(al), 0.0])
+        f_aero = q * (cd * down + cl * ca.DM([0.0, 0.0, 1.0]))
+        axis = ca.DM(R[:, 2])
+        w = _wrench(f_aero + weight, Lm * axis, f_aero, l_cm * axis, weight)
+        f = dm.leg_forces_N(J, w)
+        tag = f"pose alpha {math.degrees(al):.0f} deg, tilt {math.degrees(phi):+.1f} deg"
+        for i in range(6):
+            rows.add(f"{tag}: leg {i + 1} length", L[i], "leg_length_min_m",
+                     "leg_length_max_m", "m", 1.0)
+            rows.add(f"{tag}: leg {i + 1} force within static envelope",
+                     ca.vertcat(f[i] - F_qs, -f[i] - F_qs), -ca.inf, 0.0, "N", _FORCE_ROW_N)
+    q_surv = 0.5 * rho * dm.wind_at_height_m_s(v_surv, z_sail, k) ** 2
+    f_fold = gamma * q_surv * k.folded_drag_coefficient * k.folded_area_fraction * area
+    for al in spec.alphas_rad:
+        down = ca.DM([-math.sin(al), math.cos(al), 0.0])
+        f_s = f_fold * down
+        w = _wrench(f_s + weight, Lm * ca.DM([0, 0, 1.0]), f_s, l_cm * ca.DM([0, 0, 1.0]),
+                    weight)
+        f = dm.leg_forces_N(J0, w)
+        for i in range(6):
+            rows.add(f"survival, sail folded, wind from {math.degrees(al):.0f} deg: leg {i + 1} "
+                     "force within design force", ca.vertcat(f[i] - F_des, -f[i] - F_des),
+                     -ca.inf, 0.0, "N", _FORCE_ROW_N)
+
+    stroke = 2.0 * G * spec.tilt_limit_rad
+    cost = (k.cost_per_area_m2 * area + k.cost_per_mass_kg * m
+            + k.cost_per_leg_kJ * 6.0 * F_des * stroke / 1000.0)
+    kappa = dm.homogenized_condition_proxy(J0, a / math.sqrt(3.0))
+    rows.add("section height within radial chord", h - 0.5 * (D - d), -ca.inf, 0.0, "m", 0.1)
+    rows.add("condition number proxy at home (Frobenius, >= kappa_2)", kappa, -ca.inf,
+             "condition_number_max", "-", 10.0)
+    rows.add("cost proxy within budget", cost, -ca.inf, "cost_budget", "cost units", COST_SCALE)
+    rows.add("AEP at least the minimum", aep, "aep_min_J", ca.inf, "J", AEP_SCALE_J)
+    rows.add("moving mass within limit", m, -ca.inf, "mass_max_kg", "kg", 100.0)
+    rows.add("tilt stiffness positive", K_phi, 1.0, ca.inf, "N·m/rad", 1e4)
+
+    outputs = {key: ca.vertcat(*vals) for key, vals in outs.items()}
+    outputs.update({
+        "aep_J": aep, "cost": cost, "mass_kg": m, "mass_centre_m": l_cm,
+        "inertia_kg_m2": inertia, "tilt_stiffness_Nm_rad": K_phi, "omega_rad_s": omega,
+        "period_s": 2.0 * math.pi / omega, "planform_area_m2": area, "aspect_ratio": ar,
+        "breakdown_angle_rad": beta_m, "condition_proxy": kappa, "leg_rate_norm_m_rad": g_norm,
+        "home_leg_lengths_m": L0, "leg_stroke_m": stroke,
+        "survival_drag_N": f_fold})
+    return rows, outputs
+
+
+class DesignNLP:
+    """The NLP of one :class:`DesignSpec`, built once; :meth:`solve` re-solves it."""
+
+    def __init__(self, spec: DesignSpec, ipopt_options: dict | None = None):
+        self.spec = spec
+        self.x_names = _variable_names(spec)
+        self.x_units = [u for _, u, _ in DESIGN_VARIABLES] + [
+            u for _ in range(spec.n_bins) for _, u, _ in BIN_VARIABLES]
+        self.x_scale = _variable_scales(spec)
+        xs = ca.SX.sym("x_scaled", len(self.x_names))
+        p = ca.SX.sym("p", len(PARAMETERS))
+        x = xs * ca.DM(self.x_scale)
+        rows, outputs = build_expressions(spec, x, p)
+        self._expand_rows(rows)
+        g_phys = ca.vertcat(*rows.exprs)
+        g_scaled = g_phys / ca.DM(self._row_scale)
+        self.objective_scale = {"aep": -AEP_SCALE_J, "cost": COST_SCALE,
+                                "peak_leg_force": FORCE_SCALE_N}[spec.objective]
+        objective_phys = {"aep": outputs["aep_J"], "cost": outputs["cost"],
+                          "peak_leg_force": x[DESIGN_NAMES.index("leg_force_design_N")]}
+        f = objective_phys[spec.objective] / self.objective_scale
+        self.nlp = {"x": xs, "p": p, "f": f, "g": g_scaled}
+        names = list(outputs)
+        self.output_names = names
+        self.model = ca.Function("design_model", [xs, p],
+                                 [g_phys, *[outputs[n] for n in names]])
+        self._options = ipopt_options or {}
+        self._solvers: dict[bool, ca.Function] = {}
+
+    def _expand_rows(self, rows: _Rows) -> None:
+        names, exprs, lo, hi, units, scales = [], [], [], [], [], []
+        for nm, e, a, b, un, sc in zip(rows.names, rows.exprs, rows.lower, rows.upper,
+                                       rows.units, rows.scales, strict=True):
+            parts = [e[i] for i in range(e.numel())] if e.numel() > 1 else [e]
+            for i, part in enumerate(parts):
+                suffix = "" if len(parts) == 1 else (" (upper side)" if i == 0 else
+                                                     " (lower side)")
+                names.append(nm + suffix)
+                exprs.append(part)
+                lo.append(a)
+                hi.append(b)
+                units.append(un)
+                scales.append(sc)
+        rows.names, rows.exprs, rows.lower, rows.upper, rows.units, rows.scales = (
+            names, exprs, lo, hi, units, scales)
+        self.row_names, self.row_units = names, units
+        self._row_lower, self._row_upper = lo, hi
+        self._row_scale = np.array(scales)
+
+    def solver(self, warm: bool) -> ca.Function:
+        """IPOPT with exact Hessian; the warm one starts from the given primal-dual point."""
+        if warm not in self._solvers:
+            ipopt = {"print_level": 0, "max_iter": 1000, "tol": 1e-8, "acceptable_tol": 1e-6,
+                     "mu_strategy": "adaptive", "sb": "yes"}
+            if warm:
+                ipopt.update({"warm_start_init_point": "yes", "warm_start_bound_push": 1e-9,
+                              "warm_start_mult_bound_push": 1e-9, "warm_start_slack_bound_push":
+                              1e-9, "mu_init": 1e-5})
+            ipopt.update(self._options)
+            self._solvers[warm] = ca.nlpsol("design", "ipopt", self.nlp,
+                                            {"ipopt": ipopt, "print_time": False})
+        return self._solvers[warm]
+
+    def _row_bounds(self, limits: dict) -> tuple[np.ndarray, np.ndarray]:
+        def resolve(v):
+            if isinstance(v, str):
+                if v not in limits:
+                    raise ValueError(f"limits must give {v!r}; allowed keys: {LIMITS}")
+                return float(limits[v])
+            return float(v)
+
+        lo = np.array([resolve(v) for v in self._row_lower]) / self._row_scale
+        hi = np.array([resolve(v) for v in self._row_upper]) / self._row_scale
+        return lo, hi
+
+    def x_bounds(self, bounds: dict[str, tuple[float, float]]) -> tuple[np.ndarray, np.ndarray]:
+        """Physical bounds per variable name; bin variables by their base name for all bins."""
+        lo, hi = [], []
+        for name in self.x_names:
+            base = name.split("_", 1)[1] if name.startswith("bin") else name
+            if base not in bounds:
+                raise ValueError(f"bounds must give {base!r} (lower, upper)")
+            a, b = (float(v) for v in bounds[base])
+            if not (math.isfinite(a) and math.isfinite(b) and a <= b):
+                raise ValueError(f"bounds[{base!r}] must be finite with lower <= upper, got "
+                                 f"{bounds[base]!r}")
+            lo.append(a)
+            hi.append(b)
+        return np.array(lo), np.array(hi)
+
+    def evaluate(self, x_phys, params) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """(constraint rows, outputs) at physical x (numeric)."""
+        res = self.model(np.asarray(x_phys) / self.x_scale, np.asarray(params, dtype=float))
+        outs = {}
+        for n, v in zip(self.output_names, res[1:], strict=True):
+            outs[n] = bk.to_float(v) if v.numel() == 1 else bk.to_numpy(v)
+        return bk.to_numpy(res[0]), outs
+
+    def solve(self, params, limits: dict, bounds: dict, x0_phys, lam_x0=None, lam_g0=None,
+              warm: bool = False) -> DesignSolution:
+        """One IPOPT solve from x0 (physical); status "optimal" only on Solve_Succeeded or
+        Solved_To_Acceptable_Level."""
+        params = np.asarray(params, dtype=float)
+        if params.shape != (len(PARAMETERS),) or not np.all(np.isfinite(params)):
+            raise ValueError(f"params must be {len(PARAMETERS)} finite values {PARAMETERS}, got "
+                             f"{params!r}")
+        lbx, ubx = self.x_bounds(bounds)
+        lbg, ubg = self._row_bounds(limits)
+        x0 = np.clip(np.asarray(x0_phys, dtype=float), lbx, ubx) / self.x_scale
+        args = {"x0": x0, "p": params, "lbx": lbx / self.x_scale, "ubx": ubx / self.x_scale,
+                "lbg": lbg, "ubg": ubg}
+        use_warm = warm and lam_x0 is not None and lam_g0 is not None
+        if use_warm:
+            args.update(lam_x0=lam_x0, lam_g0=lam_g0)
+        solver = self.solver(use_warm)
+        t0 = time.perf_counter()
+        sol = solver(**args)
+        wall = time.perf_counter() - t0
+        stats = solver.stats()
+        rs = stats.get("return_status", "unknown")
+        status = ("optimal" if rs in SUCCESS else "infeasible" if "Infeasible" in rs
+                  else "not_converged")
+        xs = bk.to_numpy(sol["x"])
+        return self._solution(status, rs, int(stats.get("iter_count", -1)), wall,
+                              xs, bk.to_numpy(sol["lam_x"]), bk.to_numpy(sol["lam_g"]), params,
+                              limits, lbx, ubx)
+
+    def _solution(self, status, rs, iters, wall, xs, lam_x, lam_g, params, limits, lbx, ubx):
+        x = xs * self.x_scale
+        g, outs = self.evaluate(x, params)
+        lo = np.array(self._row_bounds(limits)[0]) * self._row_scale
+        hi = np.array(self._row_bounds(limits)[1]) * self._row_scale
+        rows = [(n, float(v), float(a), float(b), un) for n, v, a, b, un in
+                zip(self.row_names, g, lo, hi, self.row_units, strict=True)]
+        obj = {"aep": float(outs["aep_J"]), "cost": float(outs["cost"]),
+               "peak_leg_force": float(x[DESIGN_NAMES.index("leg_force_design_N")])}
+        sens = self._sensitivities(lam_x, lam_g, lbx, ubx, xs) if status == "optimal" else []
+        return DesignSolution(status, rs, iters, wall, obj[self.spec.objective], x,
+                              list(self.x_names), lam_x, lam_g, xs, rows, outs, sens,
+                              n_sails=self.spec.n_sails)
+
+    def _sensitivities(self, lam_x, lam_g, lbx, ubx, xs, tol=1e-8) -> list[dict]:
+        """d(objective)/d(limit) = −λ·f_ref/scale in the objective's units per limit unit
+        (CasADi: d f*/d bound = −λ, f = objective/f_ref, bound = limit/scale)."""
+        unit = {"aep": "J", "cost": "cost units", "peak_leg_force": "N"}[self.spec.objective]
+        f_ref = abs(self.objective_scale)
+        sign = -1.0 if self.objective_scale < 0 else 1.0  # maximising AEP: f = −AEP/ref
+        out = []
+        for i, lam in enumerate(lam_g):
+            if abs(lam) > tol:
+                out.append({"constraint": self.row_names[i],
+                            "d_objective_d_limit": -sign * float(lam) * f_ref
+                            / self._row_scale[i],
+                            "unit": f"{unit} per {self.row_units[i]}"})
+        for i, lam in enumerate(lam_x):
+            if abs(lam) > tol:
+                side = "upper" if lam > 0 else "lower"
+                out.append({"constraint": f"bound: {self.x_names[i]} ({side})",
+                            "d_objective_d_limit": -sign * float(lam) * f_ref / self.x_scale[i],
+                            "unit": f"{unit} per {self.x_units[i]}"})
+        return sorted(out, key=lambda r: -abs(r["d_objective_d_limit"]))
+
+
+DESIGN_NAMES = [n for n, _, _ in DESIGN_VARIABLES]
+_CACHE: dict[DesignSpec, DesignNLP] = {}
+
+
+def design_nlp(spec: DesignSpec) -> DesignNLP:
+    """The NLP of ``spec``, built on first use and kept (one build per structure)."""
+    if spec not in _CACHE:
+        _CACHE[spec] = DesignNLP(spec)
+    return _CACHE[spec]
+
+
+def initial_guess(nlp: DesignNLP, design0: dict, params, bounds) -> np.ndarray:
+    """Physical x0: the given design values, β_j at half the admissible amplitude, u_j = 1,
+    the centring preload of that start and F_qs, G, F_des from the model at the start."""
+    spec = nlp.spec
+    x = np.zeros(len(nlp.x_names))
+    for i, name in enumerate(DESIGN_NAMES):
+        x[i] = float(design0[name]) if name in design0 else float(np.mean(bounds[name]))
+    nb = len(DESIGN_NAMES)
+    beta_m = float(dm.breakdown_angle_rad(x[0], x[1], x[2], spec.constants.crest_position))
+    for j in range(spec.n_bins):
+        x[nb + 3 * j] = 0.5 * min(beta_m, spec.tilt_limit_rad)
+        x[nb + 3 * j + 1] = 1.0
+    _, outs = nlp.evaluate(x, params)
+    x[nb + 2::3] = outs["preload_target_m"]
+    return x
+
+
+def solve_design(spec: DesignSpec, params, limits: dict, bounds: dict, design0: dict,
+                 relax_force: float = 10.0) -> DesignSolution:
+    """Cold solve from the start; if IPOPT fails there, the homotopy: the leg-force rating relaxed
+    ×``relax_force`` first, then the real problem warm-started from that optimum."""
+    nlp = design_nlp(spec)
+    x0 = initial_guess(nlp, design0, params, bounds)
+    final = nlp.solve(params, limits, bounds, x0)
+    stages = [("cold start", final)]
+    if not final.ok:
+        lo, hi = bounds["leg_force_design_N"]
+        relaxed = dict(bounds) | {"leg_force_design_N": (lo, hi * relax_force)}
+        first = nlp.solve(params, limits, relaxed, x0)
+        stages.append(("relaxed leg-force rating", first))
+        if first.ok:
+            final = nlp.solve(params, limits, bounds, first.x, first.lam_x, first.lam_g,
+                              warm=True)
+            stages.append(("warm start from the relaxed optimum", final))
+    final.stages = [{"stage": name, "status": s.return_status, "iterations": s.iterations,
+                     "wall_time_s": s.wall_time_s} for name, s in stages]
+    if final.ok:
+        trim_windage(nlp, final, params)
+    return final
+
+
+def trim_windage(nlp: DesignNLP, sol: DesignSolution, params) -> None:
+    """Replace each u_j by the windage that closes its energy balance exactly (the objective does
+    not depend on u_j once the balance holds as an inequality) and re-centre the preload."""
+    k = nlp.spec.constants
+    nb = len(DESIGN_NAMES)
+    for j in range(nlp.spec.n_bins):
+        res = dm.CycleResult(*(sol.outputs[key][j] for key in (
+            "work_open_J", "work_vented_J", "work_friction_J", "work_pto_J", "mean_moment_Nm",
+            "mean_sail_speed_m_s", "power_raw_W", "power_W", "drag_bound_W",
+            "drag_coefficient_max")))
+        sol.x[nb + 3 * j + 1] = dm.trimmed_windage(res, sol.x[nb + 3 * j + 1], k.vented_windage)
+    _, outs = nlp.evaluate(sol.x, params)
+    sol.x[nb + 2::3] = outs["preload_target_m"]
+    g, sol.outputs = nlp.evaluate(sol.x, params)
+    sol.rows = [(n, float(v), a, b, un) for (n, _, a, b, un), v in zip(sol.rows, g, strict=True)]
+
+
+def best_over_sail_counts(specs: list[DesignSpec], params, limits, bounds, design0):
+    """Solve each n_sails and keep the best converged one ("aep": largest, else smallest);
+    returns (best or None, every solution)."""
+    sols = [solve_design(s, params, limits, bounds, design0) for s in specs]
+    good = [s for s in sols if s.ok]
+    if not good:
+        return None, sols
+    maximise = specs[0].objective == "aep"
+    best = max(good, key=lambda s: s.objective_value if maximise else -s.objective_value)
+    return best, sols
+
+
+def require_converged(sol: DesignSolution) -> DesignSolution:
+    """``sol`` if it is optimal; otherwise :class:`NotConvergedError` with IPOPT's status."""
+    if not sol.ok:
+        worst = ", ".join(f"{n} ({e:.3g})" for n, e in sol.violations()[:5])
+        raise NotConvergedError("design NLP", sol.return_status, worst)
+    return sol
+
+
+def bench_design(spec: DesignSpec, params, limits, bounds, design0,
+                 bin_counts=(5, 10, 20, 40)) -> dict:
+    """IPOPT (exact derivatives) against SciPy SLSQP with finite-difference gradients on the same
+    CasADi model functions, from the same start with the same constraints; plus the wall time of
+    the NLP at ``bin_counts`` wind bins and the least-squares growth exponent of time vs bins."""
+    from scipy.optimize import minimize
+
+    nlp = design_nlp(spec)
+    x0 = initial_guess(nlp, design0, params, bounds)
+    ipopt = nlp.solve(params, limits, bounds, x0)
+    f_fn = ca.Function("f", [nlp.nlp["x"], nlp.nlp["p"]], [nlp.nlp["f"]])
+    g_fn = ca.Function("g", [nlp.nlp["x"], nlp.nlp["p"]], [nlp.nlp["g"]])
+    lbx, ubx = nlp.x_bounds(bounds)
+    lbg, ubg = nlp._row_bounds(limits)
+
+    def f(z):
+        return float(f_fn(z, params))
+
+    def g(z):
+        return bk.to_numpy(g_fn(z, params)).ravel()
+
+    cons = []
+    fin_hi, fin_lo = np.isfinite(ubg), np.isfinite(lbg)
+    eq = fin_hi & fin_lo & (ubg == lbg)
+    cons.append({"type": "eq", "fun": lambda z: g(z)[eq] - ubg[eq]})
+    cons.append({"type": "ineq", "fun": lambda z: np.concatenate(
+        [(ubg - g(z))[fin_hi & ~eq], (g(z) - lbg)[fin_lo & ~eq]])})
+    z0 = np.clip(x0, lbx, ubx) / nlp.x_scale
+    t0 = time.perf_counter()
+    res = minimize(f, z0, method="SLSQP", constraints=cons,
+                   bounds=list(zip(lbx / nlp.x_scale, ubx / nlp.x_scale, strict=True)),
+                   options={"maxiter": 500, "ftol": 1e-10})
+    slsqp_wall = time.perf_counter() - t0
+    slsqp_x = res.x * nlp.x_scale
+    slsqp_obj = {"aep": "aep_J", "cost": "cost"}.get(spec.objective)
+    outs = nlp.evaluate(slsqp_x, params)[1]
+    slsqp_value = float(outs[slsqp_obj]) if slsqp_obj else float(slsqp_x[DESIGN_NAMES.index(
+        "leg_force_design_N")])
+    g_end = g(res.x)
+    viol = float(np.max(np.concatenate([[0.0], (g_end - ubg)[fin_hi], (lbg - g_end)[fin_lo]])))
+
+    growth = []
+    for nbins in bin_counts:
+        speeds = tuple(np.linspace(spec.bin_speeds_m_s[0], spec.bin_speeds_m_s[-1], nbins))
+        sub = replace(spec, bin_speeds_m_s=speeds)
+        t_build = time.perf_counter()
+        sub_nlp = design_nlp(sub)
+        build_s = time.perf_counter() - t_build
+        s = sub_nlp.solve(params, limits, bounds, initial_guess(sub_nlp, design0, params, bounds))
+        growth.append({"n_bins": nbins, "build_s": build_s, "wall_time_s": s.wall_time_s,
+                       "iterations": s.iterations, "status": s.return_status})
+    logs = np.log([[r["n_bins"], r["wall_time_s"]] for r in growth])
+    exponent = float(np.polyfit(logs[:, 0], logs[:, 1], 1)[0])
+    return {"ipopt": {"status": ipopt.return_status, "iterations": ipopt.iterations,
+                      "wall_time_s": ipopt.wall_time_s, "objective": ipopt.objective_value},
+            "slsqp": {"success": bool(res.success), "message": str(res.message),
+                      "iterations": int(res.nit), "function_evaluations": int(res.nfev),
+                      "wall_time_s": slsqp_wall, "objective": slsqp_value,
+                      "max_constraint_violation_scaled": viol},
+            "wall_time_ratio_slsqp_over_ipopt": slsqp_wall / max(ipopt.wall_time_s, 1e-12),
+            "objective_difference": slsqp_value - ipopt.objective_value,
+            "objective_unit": {"aep": "J", "cost": "cost units", "peak_leg_force": "N"}[
+                spec.objective],
+            "growth": growth, "growth_exponent": exponent}

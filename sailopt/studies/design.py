@@ -1,0 +1,175 @@
+"""Study kind ``design``: the quasi-static design NLP solved with IPOPT for every allowed number of
+sails, the best kept; result.json with the design and its units, KPIs, every constraint row, the
+duals of the active ones as sensitivities, IPOPT's status, and the physics audit of each bin's
+power. The optimum is re-checked with the numeric platform module (leg lengths, leg forces,
+condition number by SVD), not only with the NLP's own expressions."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from ..config.studies import DesignStudy
+from ..physics import platform as pf
+from ..physics import wind
+from ..problems import design_model as dm
+from ..problems import design_nlp as dn
+from ..problems.audit import audit_power, audit_summary, format_audit
+from . import build
+from .registry import StudyOutcome, register
+from .results import ResultBundle, constraint, quantity, versions
+
+_KWH_J = 3.6e6
+_AUDIT_AREA = "sail planform"
+
+
+def model_constants(study: DesignStudy) -> dm.ModelConstants:
+    m, sh = study.model, study.site.shear
+    if sh.law != "power":
+        raise build.StudyInputError("site.shear.law: the design model uses the power law; "
+                                    f"got {sh.law!r}")
+    with build.section("model"):
+        return dm.ModelConstants(
+            crest_position=m.crest_position, zero_lift_drag_coefficient=m.zero_drag_coefficient,
+            oswald_efficiency=m.oswald_efficiency, sail_areal_mass_kg_m2=m.sail_areal_mass_kg_m2,
+            mast_linear_mass_kg_m=m.mast_linear_mass_kg_m, platform_mass_kg=m.platform_mass_kg,
+            vented_windage=m.vented_windage, generator_efficiency=m.generator_efficiency,
+            friction_N=m.friction_N, folded_area_fraction=m.folded_area_fraction,
+            folded_drag_coefficient=m.folded_drag_coefficient, shear_exponent=sh.exponent,
+            shear_reference_height_m=sh.reference_height_m,
+            cost_per_area_m2=m.cost_per_area_m2, cost_per_mass_kg=m.cost_per_mass_kg,
+            cost_per_leg_kJ=m.cost_per_leg_kJ)
+
+
+def problem_inputs(study: DesignStudy):
+    """(specs per n_sails, params, limits, bounds, start) of the NLP from the study."""
+    k = model_constants(study)
+    site = study.site
+    specs = [dn.DesignSpec(n_sails=n, bin_speeds_m_s=study.bins.speeds(),
+                           tilt_limit_rad=study.tilt_rad, distribution=site.wind.distribution,
+                           n_alpha=study.n_wind_directions, objective=study.objective,
+                           constants=k) for n in sorted(set(study.n_sails))]
+    if site.wind.distribution == "rayleigh":
+        dist = (site.wind.mean_m_s, 0.0)
+    else:
+        dist = (site.wind.scale_m_s, site.wind.shape)
+    cls = wind.iec61400_2_class(site.iec_class)
+    v_e50 = float(wind.extreme_wind_ve50_m_s(cls, 1.0, 1.0))  # at hub height; sheared in the NLP
+    params = [build.air_density_kg_m3(site), *dist, v_e50, study.limits.load_safety_factor]
+    lim = study.limits
+    limits = {"leg_length_min_m": lim.leg_length_min_m, "leg_length_max_m": lim.leg_length_max_m,
+              "spring_stroke_m": lim.spring_stroke_m,
+              "condition_number_max": lim.condition_number_max, "cost_budget": lim.cost_budget,
+              "aep_min_J": lim.aep_min_J, "mass_max_kg": lim.mass_max_kg}
+    bounds = {name: tuple(v) for name, v in study.bounds.model_dump().items()}
+    bounds["leg_force_design_N"] = (0.0, lim.leg_force_rating_N)
+    bounds["amplitude_rad"] = (0.0, study.tilt_rad)
+    return specs, params, limits, bounds, study.start.model_dump()
+
+
+def _bins(sol: dn.DesignSolution, spec: dn.DesignSpec):
+    nb = len(dn.DESIGN_NAMES)
+    return [(v, sol.x[nb + 3 * j], sol.x[nb + 3 * j + 1], sol.x[nb + 3 * j + 2])
+            for j, v in enumerate(spec.bin_speeds_m_s)]
+
+
+def _platform_check(sol: dn.DesignSolution, spec: dn.DesignSpec, params):
+    """Poses table and worst values from physics.platform at the optimum (independent path)."""
+    a, b, H = (sol.value(n) for n in ("upper_side_m", "lower_side_m", "platform_height_m"))
+    geom = pf.PlatformGeometry.octahedral(a, b, H, spec.constants.home_yaw_rad)
+    kappa = pf.condition_number(geom, *geom.home_pose)
+    rows = []
+    for al in spec.alphas_rad:
+        for phi in (spec.tilt_limit_rad, -spec.tilt_limit_rad):
+            p, R = pf.tilt_pose(geom, al, phi, sol.outputs["mass_centre_m"])
+            lengths = pf.leg_lengths_m(geom, p, R)
+            rows.append([math.degrees(al), math.degrees(phi), *lengths.tolist(),
+                         pf.condition_number(geom, p, R)])
+    return kappa, rows
+
+
+def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = False,
+               **_options):
+    specs, params, limits, bounds, start = problem_inputs(study)
+    with build.section("design"):
+        best, sols = dn.best_over_sail_counts(specs, params, limits, bounds, start)
+    shown = best or min(sols, key=lambda s: sum(e for _, e in s.violations()))
+    spec = specs[[s.n_sails for s in sols].index(shown.n_sails)]
+    rho = params[0]
+    out = shown.outputs
+    constraints = [constraint(n, v, None if not math.isfinite(lo) else lo,
+                              None if not math.isfinite(hi) else hi, un, tol=1e-6)
+                   for n, v, lo, hi, un in shown.rows]
+    kappa, pose_rows = _platform_check(shown, spec, params)
+    constraints.append(constraint("condition number at home (numpy SVD re-check)", kappa, None,
+                                  study.limits.condition_number_max, "-"))
+    constraints.append(constraint("leg force design within rating",
+                                  shown.value("leg_force_design_N"), None,
+                                  study.limits.leg_force_rating_N, "N", tol=1e-6))
+    audit_lines = []
+    for j, (v, _beta, _u, _s) in enumerate(_bins(shown, spec)):
+        audit_lines += audit_power(f"bin {v:g} m/s, cycle-mean electrical power",
+                                   "sailopt consistent", float(out["power_W"][j]),
+                                   float(out["wind_at_sail_m_s"][j]), rho,
+                                   {_AUDIT_AREA: out["planform_area_m2"]},
+                                   {_AUDIT_AREA: float(out["drag_coefficient_max"][j])})
+    audit = audit_summary(audit_lines)
+    failures = []
+    if not shown.ok:
+        failures.append(f"IPOPT: {shown.return_status}")
+        failures += [f"violated: {n} (by {e:.4g})" for n, e in shown.violations()[:8]]
+    failures += [c["name"] for c in constraints if not c["satisfied"] and shown.ok]
+    if audit["verdict"] != "pass":
+        failures.append("physics audit")
+    status = ("feasible" if not failures else "infeasible" if shown.status == "infeasible"
+              else "not_converged" if not shown.ok else "infeasible")
+    units = dict(zip(dn.DESIGN_NAMES, [u for _, u, _ in dn.DESIGN_VARIABLES], strict=True))
+    design = {name: quantity(shown.value(name), units[name]) for name in dn.DESIGN_NAMES}
+    design["n_sails"] = quantity(shown.n_sails, "-")
+    design["schedule"] = [{"wind_speed_m_s": v, "amplitude_deg": math.degrees(beta),
+                           "windage": u, "preload_m": s} for v, beta, u, s in _bins(shown, spec)]
+    kpis = {"aep_J": out["aep_J"], "aep_kWh": out["aep_J"] / _KWH_J, "cost_proxy": out["cost"],
+            "peak_leg_force_N": shown.value("leg_force_design_N"),
+            "power_per_bin_W": list(out["power_W"]), "moving_mass_kg": out["mass_kg"],
+            "period_s": out["period_s"], "planform_area_total_m2": out["planform_area_m2"],
+            "breakdown_angle_deg": math.degrees(out["breakdown_angle_rad"]),
+            "condition_number_home": kappa, "objective": study.objective,
+            "by_n_sails": {str(s.n_sails): {"status": s.return_status,
+                                            "objective": s.objective_value} for s in sols}}
+    solver = {"name": "ipopt (CasADi nlpsol, exact Hessian, MUMPS)", "status": shown.return_status,
+              "iterations": sum(st["iterations"] for st in shown.stages),
+              "stages": [{k: v for k, v in st.items() if k != "wall_time_s"}
+                         for st in shown.stages],
+              "note": "wall times are in solver_stats.csv (they differ between runs)"}
+    bundle = ResultBundle(result={
+        "study": study.model_dump(mode="json"), "kind": study.kind, "design": design,
+        "kpis": kpis, "constraints": constraints, "sensitivities": shown.sensitivities[:40],
+        "audit": audit, "solver": solver, "versions": versions(), "status": status})
+    bundle.add_table("power_per_bin", [
+        "wind_speed_m_s", "wind_at_sail_m_s", "amplitude_deg", "windage", "preload_m",
+        "power_W", "drag_bound_W", "work_open_J", "work_vented_J", "work_friction_J",
+        "mean_sail_speed_m_s", "leg_force_swing_N", "spring_deflection_m"],
+        [[v, out["wind_at_sail_m_s"][j], math.degrees(beta), u, s, out["power_W"][j],
+          out["drag_bound_W"][j], out["work_open_J"][j], out["work_vented_J"][j],
+          out["work_friction_J"][j], out["mean_sail_speed_m_s"][j],
+          out["leg_force_swing_N"][j], out["spring_deflection_m"][j]]
+         for j, (v, beta, u, s) in enumerate(_bins(shown, spec))])
+    bundle.add_table("legs_at_poses", ["alpha_deg", "tilt_deg", *[f"L{i}_m" for i in
+                                                                  range(1, 7)],
+                                       "condition_number"], pose_rows)
+    bundle.add_table("solver_stats", ["n_sails", "stage", "status", "iterations", "wall_time_s"],
+                     [[s.n_sails, st["stage"], st["status"], st["iterations"], st["wall_time_s"]]
+                      for s in sols for st in s.stages])
+    text = "\n".join([
+        f"design study '{study.name}': {status} (IPOPT {shown.return_status}, "
+        f"{sum(st['iterations'] for st in shown.stages)} iterations, n_sails {shown.n_sails})",
+        f"  AEP {out['aep_J'] / _KWH_J:.4g} kWh, cost proxy {out['cost']:.4g}, "
+        f"peak leg force {shown.value('leg_force_design_N'):.4g} N, κ {kappa:.3g}",
+        *[f"  FAILED: {f}" for f in failures],
+        "  physics audit:", "    " + format_audit(audit_lines).replace("\n", "\n    ")])
+    return StudyOutcome(bundle, text, ok=not failures, failures=failures)
+
+
+
+
+register("design")(run_design)

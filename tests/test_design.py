@@ -1,0 +1,257 @@
+"""The quasi-static design model and NLP: hand-derived limits and optimum, CasADi vs numpy, the
+platform kinematics against physics.platform, warm start, infeasibility reporting, the audit."""
+
+import json
+import math
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from sailopt.cli import main
+from sailopt.config.loader import parse_study_dict
+from sailopt.errors import StudyInputError
+from sailopt.physics import platform as pf
+from sailopt.physics.limits import drag_device_power_coefficient_max
+from sailopt.problems import design_model as dm
+from sailopt.problems import design_nlp as dn
+
+K = dm.ModelConstants()
+BOUNDS = {"outer_diameter_m": (2, 8), "inner_diameter_m": (0.3, 2.5),
+          "section_height_m": (0.3, 1.0), "mast_length_m": (4, 12), "upper_side_m": (0.6, 2),
+          "lower_side_m": (1.0, 3.0), "platform_height_m": (0.5, 2),
+          "stiffness_N_m": (1e3, 1e6), "damping_N_s_m": (1, 1e5),
+          "leg_force_design_N": (0, 2e5), "leg_force_static_N": (0, 1e6),
+          "leg_rate_max_m_rad": (0, 20), "amplitude_rad": (0, math.radians(10)),
+          "windage": (0.1, 1.0), "preload_m": (0, 0.3)}
+LIMITS = {"leg_length_min_m": 0.5, "leg_length_max_m": 3.0, "spring_stroke_m": 0.3,
+          "condition_number_max": 100, "cost_budget": 5000, "aep_min_J": 0,
+          "mass_max_kg": 1000}
+START = {"outer_diameter_m": 5, "inner_diameter_m": 1.26, "section_height_m": 0.7,
+         "mast_length_m": 10, "upper_side_m": 1.2, "lower_side_m": 2.0,
+         "platform_height_m": 1.0, "stiffness_N_m": 2e4, "damping_N_s_m": 500,
+         "leg_force_design_N": 1e5, "leg_force_static_N": 1e4, "leg_rate_max_m_rad": 2}
+PARAMS = [1.225, 3.5, 0.0, 42.0, 1.35]
+SMALL = dn.DesignSpec(n_sails=1, bin_speeds_m_s=(2.0, 4.0, 6.0, 8.0),
+                      tilt_limit_rad=math.radians(10), n_alpha=3)
+
+
+@pytest.fixture(scope="module")
+def small_solution():
+    return dn.solve_design(SMALL, PARAMS, LIMITS, BOUNDS, START)
+
+
+def test_kinematics_match_physics_platform():
+    """leg_vectors/jacobian with numeric sides equal physics.platform's at tilted poses, and the
+    tilt leg rate g = J t equals the finite difference of the leg lengths along tilt_pose."""
+    a, b, H, z = 1.1, 2.3, 1.2, 4.0
+    geom = pf.PlatformGeometry.octahedral(a, b, H)
+    for alpha, phi in ((0.3, 0.12), (2.0, -0.08)):
+        p, R = pf.tilt_pose(geom, alpha, phi, z)
+        J, L = dm.jacobian_and_lengths(a, b, p, R)
+        np.testing.assert_allclose(L, pf.leg_lengths_m(geom, p, R), rtol=1e-13)
+        np.testing.assert_allclose(J, pf.jacobian(geom, p, R), atol=1e-13)
+        np.testing.assert_allclose(dm.tilt_position_m(H, z, R), p, atol=1e-13)
+    J0 = pf.jacobian(geom, *geom.home_pose)
+    h = 1e-6
+    for alpha in (0.0, 1.0):
+        fd = (pf.leg_lengths_m(geom, *pf.tilt_pose(geom, alpha, h, z))
+              - pf.leg_lengths_m(geom, *pf.tilt_pose(geom, alpha, -h, z))) / (2 * h)
+        np.testing.assert_allclose(dm.tilt_leg_rates(J0, z, alpha), fd, atol=1e-7)
+
+
+def test_ring_wing_matches_aero_module():
+    """The symbolic-capable coefficients equal RingWingAero.for_sail at the same AR and β_M."""
+    from sailopt.physics.aero import RingWingAero
+    from sailopt.physics.sail import TorusSail
+
+    s = TorusSail(5.0, 1.3, 0.7)
+    ref = RingWingAero.for_sail(s)
+    th = np.linspace(-0.4, 0.4, 17)
+    cl, cd = dm.ring_wing_coefficients(th, s.aspect_ratio, s.breakdown_angle_rad, K)
+    np.testing.assert_allclose(cl, ref.coefficients(th)[0], rtol=1e-13, atol=1e-15)
+    np.testing.assert_allclose(cd, ref.coefficients(th)[1], rtol=1e-13, atol=1e-15)
+
+
+def _cycle_args():
+    return dict(v_sail_m_s=6.0, beta_rad=0.12, windage=0.8, rho_kg_m3=1.2, area_m2=30.0,
+                arm_m=5.0, omega_rad_s=0.9, c_phi_Nms_rad=200.0, friction_per_rad_N_m=50.0,
+                aspect_ratio=1.3, stall_angle_rad=0.17)
+
+
+def test_cycle_casadi_equals_numpy():
+    """Every field of the cycle evaluates to the same value on floats and through an SX Function,
+    and the CasADi gradient of the power matches central finite differences."""
+    args = _cycle_args()
+    names = list(args)
+    sym = ca.SX.sym("z", len(names))
+    res_sym = dm.cycle(*[sym[i] for i in range(len(names))], K)
+    fields = list(dm.CycleResult.__dataclass_fields__)
+    f = ca.Function("c", [sym], [getattr(res_sym, n) for n in fields])
+    z0 = np.array([args[n] for n in names])
+    num = dm.cycle(*z0, K)
+    for name, val in zip(fields, f(z0), strict=True):
+        assert float(val) == pytest.approx(float(getattr(num, name)), rel=1e-12, abs=1e-12)
+    grad = ca.Function("g", [sym], [ca.gradient(res_sym.power_W, sym)])(z0).full().ravel()
+    for i in range(len(names)):
+        e = np.zeros(len(names))
+        e[i] = 1e-6 * max(1.0, abs(z0[i]))
+        fd = (float(dm.cycle(*(z0 + e), K).power_W) - float(dm.cycle(*(z0 - e), K).power_W)) \
+            / (2 * e[i])
+        assert grad[i] == pytest.approx(fd, rel=1e-5, abs=1e-7)
+
+
+def test_cycle_small_amplitude_limit():
+    """β → 0 with ω → 0 (no apparent-wind change): M(φ) → r_a·½ρV²·uA·C_D(0), so
+    W_open/β → 2 r_a ½ρV² uA C_D(0) and W_vent/β → 2 r_a ½ρV² u_min A C_D(0), where the smooth
+    stall blend leaves C_D(0) = C_D0 + s0·ΔC_D,base with s0 = 2/(1 + exp(β_M/w)) (hand-derived)."""
+    args = _cycle_args() | {"beta_rad": 1e-6, "omega_rad_s": 1e-9}
+    r = dm.cycle(*args.values(), K)
+    q = 0.5 * args["rho_kg_m3"] * args["v_sail_m_s"] ** 2
+    s0 = 2.0 / (1.0 + math.exp(args["stall_angle_rad"] / K.stall_width_rad))
+    cd0 = K.zero_lift_drag_coefficient + s0 * K.post_stall_base_drag_coefficient
+    base = 2 * args["arm_m"] * q * args["area_m2"] * cd0
+    assert float(r.work_open_J) / 1e-6 == pytest.approx(base * args["windage"], rel=1e-6)
+    assert float(r.work_vented_J) / 1e-6 == pytest.approx(base * K.vented_windage, rel=1e-6)
+    assert float(r.mean_moment_Nm) == pytest.approx(
+        0.5 * base / 2 * (args["windage"] + K.vented_windage), rel=1e-6)
+
+
+def test_balanced_power_is_below_half_the_drag_device_bound():
+    """When the PTO takes exactly the net wind work, P = η(W_a − W_f)/T ≤ ½·(4/27)C_D·½ρAV³
+    (forward stroke's mean force ≤ C_D½ρA(V − v̄)² at mean speed v̄, max over v̄ at V/3)."""
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        args = _cycle_args() | {"v_sail_m_s": rng.uniform(1, 15), "beta_rad": rng.uniform(0.01, 0.17),
+                                "omega_rad_s": rng.uniform(0.1, 20), "arm_m": rng.uniform(1, 10),
+                                "windage": 1.0, "friction_per_rad_N_m": 0.0}
+        r = dm.cycle(*args.values(), K)
+        net = float(r.work_open_J - r.work_vented_J - r.work_friction_J)
+        period = 2 * math.pi / args["omega_rad_s"]
+        p_balanced = K.generator_efficiency * max(net, 0.0) / period
+        cd = float(r.drag_coefficient_max)
+        bound = (drag_device_power_coefficient_max(cd) * 0.5 * args["rho_kg_m3"]
+                 * args["area_m2"] * args["v_sail_m_s"] ** 3)
+        assert p_balanced <= 0.5 * bound * (1 + 1e-12)
+
+
+def test_optimal_damping_matches_closed_form():
+    """Everything fixed except c, the per-bin amplitude/windage/preload and the auxiliary
+    envelopes; bins 0.5 m/s (below cut-in: friction beats the wind, β = 0) and 8 m/s. With
+    P = η c_φ β² ω²/2 and c_φ β² ω π ≤ W_net(β, u), P ≤ η ω W_net/(2π) is largest at u = 1 and
+    the largest β (W_net increasing there), so c* = W_net(β_max, 1) / (Σg² β_max² ω π) with
+    Σg² the direction-averaged squared tilt leg rates (numpy path, physics.platform J)."""
+    k = dm.ModelConstants(friction_N=0.5)
+    spec = dn.DesignSpec(n_sails=1, bin_speeds_m_s=(0.5, 8.0), tilt_limit_rad=math.radians(10),
+                         n_alpha=3, constants=k)
+    fixed = dict(START, outer_diameter_m=6.0, inner_diameter_m=1.5, section_height_m=0.8,
+                 stiffness_N_m=3000.0)
+    bounds = dict(BOUNDS) | {n: (fixed[n], fixed[n]) for n in dn.DESIGN_NAMES[:8]}
+    bounds |= {"leg_force_design_N": (0, 1e7), "amplitude_rad": (0.0, 0.03)}
+    limits = LIMITS | {"spring_stroke_m": 10.0, "cost_budget": 1e9}
+    sol = dn.solve_design(spec, PARAMS, limits, bounds, fixed)
+    assert sol.ok
+    m, l_cm, inertia = dm.mass_properties(1, 6.0, 1.5, 0.8, fixed["mast_length_m"], k)
+    geom = pf.PlatformGeometry.octahedral(fixed["upper_side_m"], fixed["lower_side_m"],
+                                          fixed["platform_height_m"])
+    J0 = pf.jacobian(geom, *geom.home_pose)
+    gs = [dm.tilt_leg_rates(J0, l_cm, a) for a in spec.alphas_rad]
+    sum_g2 = np.mean([np.sum(g**2) for g in gs])
+    sum_abs = np.mean([np.sum(np.sqrt(g**2 + 1e-8) - 1e-4) for g in gs])
+    omega = math.sqrt(fixed["stiffness_N_m"] * sum_g2 / inertia)
+    from sailopt.physics.sail import aspect_ratio, planform_area_m2
+
+    v = dm.wind_at_height_m_s(8.0, fixed["platform_height_m"] + fixed["mast_length_m"], k)
+    beta = 0.03
+
+    def net_work(b):
+        cyc = dm.cycle(v, b, 1.0, PARAMS[0], planform_area_m2(6.0, 1.5),
+                       fixed["mast_length_m"] - l_cm, omega, 1.0, 4 * k.friction_N * sum_abs,
+                       aspect_ratio(6.0, 1.5), dm.breakdown_angle_rad(6.0, 1.5, 0.8, 0.3), k)
+        return cyc.work_open_J - cyc.work_vented_J - cyc.work_friction_J
+
+    net = net_work(beta)
+    assert net > 0 and net_work(0.999 * beta) < net  # the premises of the derivation
+    c_star = net / (sum_g2 * beta**2 * omega * math.pi)
+    assert sol.value("damping_N_s_m") == pytest.approx(c_star, rel=1e-6)
+    nb = len(dn.DESIGN_NAMES)
+    assert sol.x[nb] == pytest.approx(0.0, abs=1e-6)  # 0.5 m/s: no swing
+    assert sol.x[nb + 3] == pytest.approx(beta, rel=1e-6)
+    assert sol.x[nb + 4] == pytest.approx(1.0, rel=1e-6)
+
+
+def test_small_design_converges_and_audit_passes(small_solution):
+    """The free small design is optimal, satisfies every row, respects κ by SVD, and every bin's
+    power passes the audit (C_P below Betz and the drag-device bound on the planform area)."""
+    from sailopt.problems.audit import audit_power
+
+    sol = small_solution
+    assert sol.ok and not sol.violations()
+    geom = pf.PlatformGeometry.octahedral(sol.value("upper_side_m"), sol.value("lower_side_m"),
+                                          sol.value("platform_height_m"))
+    kappa = pf.condition_number(geom, *geom.home_pose)
+    assert kappa <= sol.outputs["condition_proxy"] <= LIMITS["condition_number_max"] + 1e-6
+    for j, v in enumerate(SMALL.bin_speeds_m_s):
+        lines = audit_power(f"bin {v}", "sailopt consistent", float(sol.outputs["power_W"][j]),
+                            float(sol.outputs["wind_at_sail_m_s"][j]), PARAMS[0],
+                            {"planform": sol.outputs["planform_area_m2"]},
+                            {"planform": float(sol.outputs["drag_coefficient_max"][j])})
+        assert all(ln.ok for ln in lines)
+    assert sol.outputs["aep_J"] > 0
+
+
+def test_warm_start_needs_fewer_iterations(small_solution):
+    """Re-solving the built NLP for a site 0.1 m/s windier from the previous primal-dual point
+    takes fewer IPOPT iterations than a cold start from the defaults, to the same optimum."""
+    nlp = dn.design_nlp(SMALL)
+    params = [PARAMS[0], 3.6, *PARAMS[2:]]
+    base = nlp.solve(PARAMS, LIMITS, BOUNDS, dn.initial_guess(nlp, START, PARAMS, BOUNDS))
+    cold = nlp.solve(params, LIMITS, BOUNDS, dn.initial_guess(nlp, START, params, BOUNDS))
+    warm = nlp.solve(params, LIMITS, BOUNDS, base.x, base.lam_x, base.lam_g, warm=True)
+    assert cold.ok and warm.ok
+    assert warm.iterations < cold.iterations
+    assert warm.objective_value == pytest.approx(cold.objective_value, rel=1e-5)
+
+
+def test_bound_dual_is_the_aep_sensitivity(small_solution):
+    """The dual of the active lower bound on the section height is d AEP*/d h_min (envelope
+    theorem): it equals the central finite difference of two warm re-solves."""
+    sens = {s["constraint"]: s["d_objective_d_limit"] for s in small_solution.sensitivities}
+    dual = sens["bound: section_height_m (lower)"]
+    nlp = dn.design_nlp(SMALL)
+    vals = []
+    for dh in (-0.005, 0.005):
+        bounds = BOUNDS | {"section_height_m": (0.3 + dh, 1.0)}
+        s = nlp.solve(PARAMS, LIMITS, bounds, small_solution.x, small_solution.lam_x,
+                      small_solution.lam_g, warm=True)
+        assert s.ok
+        vals.append(s.objective_value)
+    assert dual < 0
+    assert dual == pytest.approx((vals[1] - vals[0]) / 0.01, rel=2e-2)
+
+
+def _study(**over):
+    data = {"name": "tiny_design", "kind": "design", "n_wind_directions": 3,
+            "bins": {"first_m_s": 2.0, "last_m_s": 8.0, "width_m_s": 2.0}}
+    data.update(over)
+    return data
+
+
+def test_infeasible_study_named_and_exit_1(tmp_path):
+    """A leg-force rating of 10 N cannot carry the weight: status never 'feasible', the violated
+    rows are named, and the CLI exits 1 with the result written."""
+    import yaml
+
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(_study(limits={"leg_force_rating_N": 10.0})))
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out), "--quiet"]) == 1
+    res = json.loads((out / "result.json").read_text())
+    assert res["status"] in ("infeasible", "not_converged")
+    assert res["solver"]["status"] not in dn.SUCCESS
+    assert any("force" in c["name"] and not c["satisfied"] for c in res["constraints"])
+
+
+def test_unknown_key_rejected_with_its_name():
+    with pytest.raises(StudyInputError, match="bounds.mast_height_m: unknown key"):
+        parse_study_dict(_study(bounds={"mast_height_m": [1.0, 2.0]}))
