@@ -46,6 +46,48 @@ def _bench_periodic(quick: bool) -> dict:
     return bench_periodic_growth((25, 50) if quick else (50, 100, 200, 400))
 
 
+def _shipped(name: str):
+    from pathlib import Path
+
+    from .config.loader import load_study
+
+    return load_study(Path(__file__).resolve().parent.parent / "studies" / f"{name}.yaml")
+
+
+@benchmark("design_ipopt_vs_slsqp")
+def _bench_design(quick: bool) -> dict:
+    from .problems.design_nlp import bench_design
+    from .studies.design import problem_inputs
+
+    specs, params, limits, bounds, start = problem_inputs(_shipped("seed_1kw_design"))
+    spec = max(specs, key=lambda s: s.n_sails)
+    return bench_design(spec, params, limits, bounds, start,
+                        bin_counts=(5, 10) if quick else (5, 10, 20, 40))
+
+
+@benchmark("pareto_warm_vs_cold")
+def _bench_pareto(quick: bool) -> dict:
+    from .studies.pareto import run_pareto
+
+    study = _shipped("pareto_aep_cost")
+    if quick:
+        study = study.model_copy(update={"pareto": study.pareto.model_copy(
+            update={"n_points": 4})})
+    out = {}
+    for warm in (True, False):
+        s = study.model_copy(update={"pareto": study.pareto.model_copy(
+            update={"warm_start": warm})})
+        t0 = time.perf_counter()
+        res = run_pareto(s, quiet=True).bundle.result
+        key = "warm" if warm else "cold"
+        out[f"{key}_wall_s"] = time.perf_counter() - t0
+        out[f"{key}_iterations"] = res["kpis"]["total_iterations"]
+        out[f"{key}_failed"] = res["kpis"]["n_failed"]
+    out["iteration_ratio_cold_over_warm"] = out["cold_iterations"] / max(out["warm_iterations"], 1)
+    out["target_ratio"] = 2.0
+    return out
+
+
 def machine_info() -> dict:
     import casadi
 

@@ -141,3 +141,19 @@ class DesignStudyFields(Strict):
     @property
     def tilt_rad(self) -> float:
         return math.radians(self.limits.tilt_deg)
+
+
+class ParetoConfig(Strict):
+    """ε-constraint sweep: maximise AEP with ``limit`` (a limit of ``limits``) set to each of
+    ``n_points`` values evenly spread from ``from_value`` to ``to_value`` (in that limit's unit);
+    each point warm-started from its neighbour unless ``warm_start`` is false."""
+
+    limit: Literal["cost_budget", "mass_max_kg"] = "cost_budget"
+    from_value: Positive = 1500.0
+    to_value: Positive = 8000.0
+    n_points: Annotated[int, Field(ge=2, le=200)] = 16
+    warm_start: bool = True
+
+    def values(self) -> list[float]:
+        step = (self.to_value - self.from_value) / (self.n_points - 1)
+        return [self.from_value + i * step for i in range(self.n_points)]

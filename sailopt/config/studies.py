@@ -7,7 +7,7 @@ from typing import Annotated, Literal
 from pydantic import Field
 
 from .base import Fraction, Length, Name, Positive, Strict
-from .design import DesignStudyFields
+from .design import DesignStudyFields, ParetoConfig
 from .simulate import ControllerConfig, SimulateStudyFields, SweepConfig
 from .site import SiteConfig
 from .station import AeroConfig, PlatformConfig, SailConfig, WorkingBodyConfig
@@ -121,7 +121,15 @@ class DesignStudy(StudyCommon, DesignStudyFields):
     """The quasi-static design NLP (IPOPT) with its sensitivities and physics audit."""
 
 
+class ParetoStudy(StudyCommon, DesignStudyFields):
+    """ε-constraint Pareto front of the design NLP (AEP against the cost budget by default)."""
+
+    kind: Literal["pareto"]  # type: ignore[assignment]
+    pareto: ParetoConfig = ParetoConfig()
+
+
 STUDY_KINDS: dict[str, type[StudyCommon]] = {
+    "pareto": ParetoStudy,
     "design": DesignStudy,
     "control": ControlStudy,
     "simulate": SimulateStudy,

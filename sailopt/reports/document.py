@@ -22,6 +22,7 @@ FIGURE_CAPTIONS = {
     "fig_control.png": "The controller: tilt in the wind plane, preload commands, return-moment "
                        "target",
     "fig_sweep.png": "Closed loop from cut-in to folding: peak tilt, tilt swing, mean power",
+    "fig_pareto.png": "Pareto front AEP against cost, the chosen design marked",
     "fig_fig4_maps.png": "Seed 000 Fig. 4: reaction forces and moments against wind direction and "
                          "tilt, as printed and consistent (quasi-static)",
 }
@@ -158,6 +159,10 @@ def figures_for(result: dict, tables: dict) -> dict[str, bytes]:
         from .sizing_plots import sizing_figures
 
         return sizing_figures(result, tables)
+    if result.get("kind") == "pareto" and result.get("front"):
+        from .simulate_plots import pareto_png
+
+        return {"fig_pareto.png": pareto_png(result, tables)}
     if result.get("kind") == "control" and "control_log" in tables:
         from .simulate_plots import control_figures
 
@@ -184,9 +189,8 @@ def report_files(result: dict, tables: dict) -> dict[str, bytes]:
     return files
 
 
-TEXT_COLUMNS = {"case", "model", "status", "claim", "source", "paper", "unit", "verdict",
-                "sailopt_as_printed",
-                "consistent_model"}
+TEXT_COLUMNS = {"case", "model", "status", "return_status", "label", "warm", "claim", "source",
+                "paper", "unit", "verdict", "sailopt_as_printed", "consistent_model"}
 
 
 def _cell(column: str, value: str):

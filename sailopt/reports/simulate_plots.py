@@ -99,3 +99,30 @@ def control_figures(result: dict, tables: dict) -> dict[str, bytes]:
     if tables.get("sweep") and tables["sweep"][1]:
         figs["fig_sweep.png"] = sweep_png(result, tables)
     return figs
+
+
+def pareto_png(result: dict, tables: dict) -> bytes:
+    front = result["front"]
+    chosen = result["design"]["chosen_point"]["value"]
+    fig, ax = new_figure(6.5, 4.0)
+    styles = {"pareto": ("o", "tab:blue", "Pareto point"), "dominated": ("x", "0.5", "dominated"),
+              "failed": ("s", "tab:red", "failed (not converged)")}
+    for label, (marker, colour, text) in styles.items():
+        pts = [p for p in front if p["label"] == label]
+        if pts:
+            ax.scatter([p["cost"] for p in pts], [p["aep_J"] / 3.6e6 for p in pts],
+                       marker=marker, color=colour, label=text, zorder=3)
+    good = [p for p in front if p["label"] == "pareto"]
+    ax.plot([p["cost"] for p in good], [p["aep_J"] / 3.6e6 for p in good], color="tab:blue",
+            lw=0.8)
+    if chosen is not None:
+        c = front[chosen]
+        ax.scatter([c["cost"]], [c["aep_J"] / 3.6e6], s=180, facecolors="none",
+                   edgecolors="tab:orange", linewidths=2, label="chosen (largest AEP per cost)",
+                   zorder=4)
+    ax.set_xlabel("cost proxy (cost units)")
+    ax.set_ylabel("annual energy production (kWh)")
+    ax.set_title(f"ε-constraint front: {result['kpis']['n_points']} points, "
+                 f"{result['kpis']['total_iterations']} IPOPT iterations", fontsize=9)
+    ax.legend(fontsize=7, loc="lower right")
+    return png_bytes(fig)

@@ -35,7 +35,7 @@ def register(kind: str):
 
 
 def runner_for(kind: str) -> Runner:
-    from . import control, design, seed_reproduction, simulate, sizing  # noqa: F401  (register runners)
+    from . import control, design, pareto, seed_reproduction, simulate, sizing  # noqa: F401  (register runners)
 
     return _RUNNERS[kind]
 

@@ -1,0 +1,103 @@
+"""ε-constraint Pareto fronts of the design NLP: maximise the AEP subject to a sweep of limits on a
+second objective (the cost budget by default), each point warm-started from its neighbour's
+primal and dual solution, with the NLP built once. Failed points and dominated points are kept
+and marked, never dropped."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import design_nlp as dn
+
+
+@dataclass
+class FrontPoint:
+    """One ε-constraint solve: the limit value ``epsilon``, n_sails, status, objectives, IPOPT
+    iterations, whether it was warm-started, the design vector, duals (for the next warm start)."""
+
+    epsilon: float
+    n_sails: int
+    status: str
+    return_status: str
+    aep_J: float
+    cost: float
+    peak_leg_force_N: float
+    iterations: int
+    warm: bool
+    x: list[float]
+    lam_x: list[float]
+    lam_g: list[float]
+    design: dict
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "optimal"
+
+    def to_dict(self) -> dict:
+        return dict(self.__dict__)
+
+    @classmethod
+    def from_dict(cls, d: dict) -> FrontPoint:
+        return cls(**d)
+
+
+def _point(eps: float, sol: dn.DesignSolution, warm: bool, iterations: int) -> FrontPoint:
+    design = {n: float(sol.value(n)) for n in dn.DESIGN_NAMES}
+    return FrontPoint(float(eps), sol.n_sails, sol.status, sol.return_status,
+                      float(sol.outputs["aep_J"]), float(sol.outputs["cost"]),
+                      float(sol.value("leg_force_design_N")), int(iterations), warm,
+                      sol.x.tolist(), sol.lam_x.tolist(), sol.lam_g.tolist(), design)
+
+
+def epsilon_chain(spec: dn.DesignSpec, params, limits: dict, bounds: dict, design0: dict,
+                  epsilons: list[float], limit_name: str = "cost_budget", warm: bool = True,
+                  done: list[FrontPoint] | None = None,
+                  on_point: Callable[[FrontPoint], None] | None = None) -> list[FrontPoint]:
+    """Solve the NLP of ``spec`` for ``limits[limit_name] = ε`` over ``epsilons`` in order.
+    ``warm``: each point starts from the previous converged point (x, λ_x, λ_g and IPOPT's warm
+    start); a warm solve that fails is retried cold (its iterations count too). ``done``: points
+    already computed (a resumed chain continues after them)."""
+    nlp = dn.design_nlp(spec)
+    points = list(done or [])
+    last = next((p for p in reversed(points) if p.ok), None)
+    for eps in epsilons[len(points):]:
+        lim = dict(limits) | {limit_name: float(eps)}
+        sol, iters, used_warm = None, 0, False
+        if warm and last is not None:
+            sol = nlp.solve(params, lim, bounds, np.asarray(last.x), np.asarray(last.lam_x),
+                            np.asarray(last.lam_g), warm=True)
+            iters, used_warm = sol.iterations, True
+            if sol.ok:
+                dn.trim_windage(nlp, sol, params)
+        if sol is None or not sol.ok:
+            cold = dn.solve_design(spec, params, lim, bounds, design0)
+            iters += sum(st["iterations"] for st in cold.stages)
+            sol, used_warm = cold, False
+        point = _point(eps, sol, used_warm, iters)
+        points.append(point)
+        if point.ok:
+            last = point
+        if on_point is not None:
+            on_point(point)
+    return points
+
+
+def mark_front(points: list[FrontPoint], rel_tol: float = 1e-6) -> list[str]:
+    """Label each point: "failed" (not converged or infeasible), "dominated" (another converged
+    point has at least its AEP at no more cost, and is better in one by more than ``rel_tol``,
+    the solver's relative accuracy), or "pareto".
+    """
+    labels = []
+    for p in points:
+        if not p.ok:
+            labels.append("failed")
+            continue
+        dominated = any(q.ok and q is not p and q.aep_J >= p.aep_J * (1 - rel_tol)
+                        and q.cost <= p.cost * (1 + rel_tol)
+                        and (q.aep_J > p.aep_J * (1 + rel_tol) or q.cost < p.cost * (1 - rel_tol))
+                        for q in points)
+        labels.append("dominated" if dominated else "pareto")
+    return labels

@@ -1,0 +1,172 @@
+"""Study kind ``pareto``: ε-constraint front of the design NLP — the largest AEP for each value of
+a limit (the cost budget by default) — one warm-started chain per allowed number of sails, the
+best count kept per point, failed and dominated points marked, never dropped.
+
+Storage and resume: every solved point is stored atomically as it finishes (serial runs); a
+resumed chain continues after its last stored point, warm-starting from it. With ``--workers`` or
+``--scheduler`` each sail count's chain is one Dask task, stored when it returns; the chains are the
+same computations wherever they run, so the front is identical to the serial one."""
+
+from __future__ import annotations
+
+import json
+import math
+from functools import partial
+from pathlib import Path
+
+from ..config.loader import parse_study_dict
+from ..config.studies import ParetoStudy
+from ..problems.pareto import FrontPoint, epsilon_chain, mark_front
+from .design import problem_inputs
+from .points import Execution, run_points
+from .registry import StudyOutcome, register
+from .results import atomic_write_text, points_folder, quantity, to_json_text, versions
+
+_KWH_J = 3.6e6
+
+
+def _point_file(store: Path, n_sails: int, index: int) -> Path:
+    return store / f"pareto-n{n_sails}-{index:03d}.json"
+
+
+def _stored_points(folders: list[Path], n_sails: int, key: dict) -> list[FrontPoint]:
+    """The leading run of stored points of this chain that belong to this very study (from the
+    running study's hidden folder, else the previous result's points/)."""
+    out = []
+    for i in range(10_000):
+        path = next((f / _point_file(f, n_sails, i).name for f in folders
+                     if _point_file(f, n_sails, i).is_file()), None)
+        if path is None:
+            break
+        try:
+            data = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            break
+        if data.get("key") != key:
+            break
+        out.append(FrontPoint.from_dict(data["point"]))
+    return out
+
+
+def pareto_chain(payload: dict, base_dir: Path | None = None, store: Path | None = None) -> dict:
+    """All ε points of one sail count (a pure function of the payload and the stored points)."""
+    study = parse_study_dict(payload["study"], "pareto chain")
+    n = int(payload["n_sails"])
+    specs, params, limits, bounds, start = problem_inputs(study)
+    (spec,) = [s for s in specs if s.n_sails == n]
+    key = {"study": payload["study"], "n_sails": n}
+    done = [FrontPoint.from_dict(d) for d in payload.get("done", [])]
+
+    def keep(point: FrontPoint) -> None:
+        if store is not None:
+            i = len(done_and_new)
+            atomic_write_text(_point_file(store, n, i),
+                              to_json_text({"key": key, "point": point.to_dict()}))
+        done_and_new.append(point)
+
+    done_and_new = list(done)
+    epsilon_chain(spec, params, limits, bounds, start, study.pareto.values(),
+                  study.pareto.limit, study.pareto.warm_start, done, keep)
+    return {"points": [p.to_dict() for p in done_and_new]}
+
+
+def front_of(chains: dict[int, list[FrontPoint]], epsilons: list[float]):
+    """For each ε the best converged point over the sail counts (or the first failed one)."""
+    front = []
+    for i, _eps in enumerate(epsilons):
+        candidates = [pts[i] for pts in chains.values() if i < len(pts)]
+        good = [p for p in candidates if p.ok]
+        front.append(max(good, key=lambda p: p.aep_J) if good else candidates[0])
+    return front
+
+
+def run_pareto(study: ParetoStudy, base_dir: Path | None = None, quiet: bool = False,
+               execution: Execution | None = None, **_):
+    ex = execution or Execution(quiet=quiet)
+    study_json = study.model_dump(mode="json")
+    counts = sorted(set(study.n_sails))
+    distributed = bool(ex.workers or ex.scheduler)
+    store = points_folder(ex.out_dir) if ex.out_dir is not None else None
+    chains: dict[int, list[FrontPoint]] = {}
+    reused = 0
+    if distributed:
+        payloads = [{"study": study_json, "n_sails": n} for n in counts]
+        run = run_points("pareto-chain", payloads, partial(pareto_chain, base_dir=base_dir), ex)
+        for n, res in zip(counts, run.results, strict=True):
+            chains[n] = [FrontPoint.from_dict(d) for d in res["points"]]
+    else:
+        for n in counts:
+            key = {"study": study_json, "n_sails": n}
+            folders = [store, ex.out_dir / "points"] if store is not None else []
+            done = _stored_points(folders, n, key) if ex.resume else []
+            reused += len(done)
+            res = pareto_chain({"study": study_json, "n_sails": n,
+                                "done": [p.to_dict() for p in done]}, base_dir, store)
+            chains[n] = [FrontPoint.from_dict(d) for d in res["points"]]
+    eps = study.pareto.values()
+    front = front_of(chains, eps)
+    labels = mark_front(front)
+    iterations = sum(p.iterations for pts in chains.values() for p in pts)
+    chosen = _choose(front, labels)
+    rows = [[p.epsilon, p.n_sails, lab, p.status, p.return_status, p.aep_J / _KWH_J, p.cost,
+             p.peak_leg_force_N, p.iterations, p.warm,
+             *[p.design[k] for k in sorted(p.design)]] for p, lab in zip(front, labels,
+                                                                         strict=True)]
+    all_rows = [[p.epsilon, n, p.status, p.return_status, p.aep_J / _KWH_J, p.cost,
+                 p.iterations, p.warm] for n, pts in chains.items() for p in pts]
+    n_failed = labels.count("failed")
+    n_pareto = labels.count("pareto")
+    failures = []
+    if n_pareto == 0:
+        failures.append("no converged point on the front")
+    status = "feasible" if not failures else "infeasible"
+    result = {
+        "study": study_json, "kind": study.kind, "status": status,
+        "design": {"chosen_point": quantity(chosen, "-", "index of the chosen design on the front "
+                                            "(largest AEP per cost among the Pareto points)"),
+                   "chosen": front[chosen].design if chosen is not None else None},
+        "kpis": {"n_points": len(front), "n_pareto": n_pareto,
+                 "n_dominated": labels.count("dominated"), "n_failed": n_failed,
+                 "total_iterations": iterations,
+                 "chosen_aep_kWh": front[chosen].aep_J / _KWH_J if chosen is not None else None,
+                 "chosen_cost": front[chosen].cost if chosen is not None else None},
+        "front": [{"epsilon": p.epsilon, "n_sails": p.n_sails, "label": lab, "status": p.status,
+                   "return_status": p.return_status, "aep_J": p.aep_J, "cost": p.cost,
+                   "peak_leg_force_N": p.peak_leg_force_N, "iterations": p.iterations,
+                   "warm": p.warm} for p, lab in zip(front, labels, strict=True)],
+        "constraints": [], "audit": {"verdict": "pass", "flagged_consistent": 0,
+                                     "flagged_seed_figures": 0, "lines": []},
+        "solver": {"status": "success" if not failures else "failed",
+                   "name": "ipopt, ε-constraint chain", "warm_start": study.pareto.warm_start,
+                   "total_iterations": iterations},
+        "versions": versions()}
+    b_header = ["epsilon", "n_sails", "label", "status", "return_status", "aep_kWh", "cost",
+                "peak_leg_force_N", "iterations", "warm",
+                *sorted(front[0].design)]
+    from .results import ResultBundle
+
+    bundle = ResultBundle(result=result)
+    bundle.add_table("front", b_header, rows)
+    bundle.add_table("all_solves", ["epsilon", "n_sails", "status", "return_status", "aep_kWh",
+                                    "cost", "iterations", "warm"], all_rows)
+    text = "\n".join([
+        f"pareto study '{study.name}': {len(front)} points ({n_pareto} Pareto, "
+        f"{labels.count('dominated')} dominated, {n_failed} failed), {iterations} IPOPT "
+        f"iterations in all",
+        *[f"  {lab:9} {study.pareto.limit} ≤ {p.epsilon:9.4g}: AEP {p.aep_J / _KWH_J:8.4g} kWh, "
+          f"cost {p.cost:8.4g}, n_sails {p.n_sails} ({p.return_status})"
+          for p, lab in zip(front, labels, strict=True)],
+        f"  chosen: point {chosen}" if chosen is not None else "  no design chosen"])
+    return StudyOutcome(bundle, text, ok=not failures, failures=failures,
+                        run_notes={"pareto_points_reused": reused})
+
+
+def _choose(front: list[FrontPoint], labels: list[str]) -> int | None:
+    best, best_ratio = None, -math.inf
+    for i, (p, lab) in enumerate(zip(front, labels, strict=True)):
+        if lab == "pareto" and p.cost > 0 and p.aep_J / p.cost > best_ratio:
+            best, best_ratio = i, p.aep_J / p.cost
+    return best
+
+
+register("pareto")(run_pareto)

@@ -1,0 +1,83 @@
+"""ε-constraint Pareto fronts: dominance marking, warm starts, per-point resume."""
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from sailopt.cli import main
+from sailopt.problems.pareto import FrontPoint, mark_front
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _pt(aep, cost, status="optimal"):
+    return FrontPoint(0.0, 1, status, "Solve_Succeeded", aep, cost, 0.0, 1, False, [], [], [], {})
+
+
+def test_mark_front_dominance_and_failures():
+    """(cost, AEP): (1, 1) and (2, 3) are Pareto; (2, 2) is dominated by (2, 3); equal points
+    within the solver tolerance do not dominate each other; a failed point stays, marked."""
+    pts = [_pt(1.0, 1.0), _pt(2.0, 2.0), _pt(3.0, 2.0), _pt(3.0, 2.0 * (1 + 1e-9)),
+           _pt(9.0, 0.5, "not_converged")]
+    assert mark_front(pts) == ["pareto", "dominated", "pareto", "pareto", "failed"]
+
+
+def _small(tmp_path, n_points=6, warm=True):
+    text = (ROOT / "studies" / "pareto_aep_cost.yaml").read_text()
+    text = text.replace("n_points: 16", f"n_points: {n_points}").replace(
+        "warm_start: true", f"warm_start: {'true' if warm else 'false'}")
+    path = tmp_path / f"p{n_points}{warm}.yaml"
+    path.write_text(text)
+    return path
+
+
+@pytest.fixture(scope="module")
+def warm_run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("pareto")
+    out = tmp / "warm"
+    assert main(["run", str(_small(tmp)), "--out", str(out), "--quiet"]) == 0
+    return tmp, out, json.loads((out / "result.json").read_text())
+
+
+def test_front_is_monotone_and_budgets_respected(warm_run):
+    """Raising the cost budget can only raise the best AEP (the feasible set grows), and each
+    converged point's cost is within its budget."""
+    _, _, res = warm_run
+    front = [p for p in res["front"] if p["status"] == "optimal"]
+    assert len(front) == len(res["front"])
+    for a, b in zip(front, front[1:], strict=False):
+        assert b["aep_J"] >= a["aep_J"] * (1 - 1e-6)
+    for p in front:
+        assert p["cost"] <= p["epsilon"] * (1 + 1e-6)
+
+
+def test_warm_start_takes_fewer_iterations_than_cold(warm_run, tmp_path):
+    _, _, warm = warm_run
+    out = tmp_path / "cold"
+    assert main(["run", str(_small(tmp_path, warm=False)), "--out", str(out), "--quiet"]) == 0
+    cold = json.loads((out / "result.json").read_text())
+    assert warm["kpis"]["total_iterations"] < cold["kpis"]["total_iterations"]
+    # the NLP is not convex: warm and cold starts may end in different local optima; on this
+    # front they agree to within 2 % (measured: ≤ 0.6 %)
+    for a, b in zip(warm["front"], cold["front"], strict=True):
+        assert a["aep_J"] == pytest.approx(b["aep_J"], rel=2e-2)
+
+
+def test_resume_recomputes_only_missing_points(warm_run, tmp_path):
+    tmp, out, res = warm_run
+    study = _small(tmp)
+    copy = tmp_path / "resumed"
+    shutil.copytree(out, copy)
+    files = sorted((copy / "points").glob("pareto-*.json"))
+    for f in files[-2:]:
+        f.unlink()
+    (copy / "result.json").unlink()
+    assert main(["run", str(study), "--out", str(copy), "--quiet", "--resume"]) == 0
+    again = json.loads((copy / "result.json").read_text())
+    assert again["run"]["pareto_points_reused"] == len(files) - 2
+    again.pop("run")
+    res = dict(res)
+    res.pop("run")
+    assert again == res
