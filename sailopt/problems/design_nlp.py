@@ -116,6 +116,7 @@ class DesignSolution:
     sensitivities: list[dict] = field(default_factory=list)
     stages: list[dict] = field(default_factory=list)
     n_sails: int = 1
+    history: dict = field(default_factory=dict)  # IPOPT per-iteration obj, inf_pr, inf_du
 
     @property
     def ok(self) -> bool:
@@ -424,9 +425,13 @@ class DesignNLP:
         status = ("optimal" if rs in SUCCESS else "infeasible" if "Infeasible" in rs
                   else "not_converged")
         xs = bk.to_numpy(sol["x"])
-        return self._solution(status, rs, int(stats.get("iter_count", -1)), wall,
-                              xs, bk.to_numpy(sol["lam_x"]), bk.to_numpy(sol["lam_g"]), params,
-                              limits, lbx, ubx)
+        result = self._solution(status, rs, int(stats.get("iter_count", -1)), wall,
+                                xs, bk.to_numpy(sol["lam_x"]), bk.to_numpy(sol["lam_g"]), params,
+                                limits, lbx, ubx)
+        its = stats.get("iterations", {})
+        result.history = {k: [float(v) for v in its.get(k, [])] for k in ("obj", "inf_pr",
+                                                                          "inf_du")}
+        return result
 
     def _solution(self, status, rs, iters, wall, xs, lam_x, lam_g, params, limits, lbx, ubx):
         x = xs * self.x_scale

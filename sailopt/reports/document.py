@@ -22,6 +22,8 @@ FIGURE_CAPTIONS = {
     "fig_control.png": "The controller: tilt in the wind plane, preload commands, return-moment "
                        "target",
     "fig_sweep.png": "Closed loop from cut-in to folding: peak tilt, tilt swing, mean power",
+    "fig_power_curve.png": "Power curve against the drag-device bound, and AEP per wind bin",
+    "fig_convergence.png": "IPOPT convergence of the final solve",
     "fig_pareto.png": "Pareto front AEP against cost, the chosen design marked",
     "fig_fig4_maps.png": "Seed 000 Fig. 4: reaction forces and moments against wind direction and "
                          "tilt, as printed and consistent (quasi-static)",
@@ -159,6 +161,10 @@ def figures_for(result: dict, tables: dict) -> dict[str, bytes]:
         from .sizing_plots import sizing_figures
 
         return sizing_figures(result, tables)
+    if result.get("kind") == "design":
+        from .simulate_plots import design_figures
+
+        return design_figures(result, tables)
     if result.get("kind") == "pareto" and result.get("front"):
         from .simulate_plots import pareto_png
 

@@ -126,3 +126,48 @@ def pareto_png(result: dict, tables: dict) -> bytes:
                  f"{result['kpis']['total_iterations']} IPOPT iterations", fontsize=9)
     ax.legend(fontsize=7, loc="lower right")
     return png_bytes(fig)
+
+
+def design_power_png(result: dict, tables: dict) -> bytes:
+    header, rows = tables["aep_per_bin"]
+    data = np.asarray(rows, dtype=float)
+    v, p, share = data[:, 0], data[:, 1], data[:, 2] / 3.6e6
+    fig, axes = new_figure(8.0, 3.4, ncols=2)
+    axes[0].plot(v, p, "o-", label="cycle-mean electrical power")
+    if "power_per_bin" in tables:
+        h2, r2 = tables["power_per_bin"]
+        d2 = np.asarray([[float(x) for x in r] for r in r2])
+        bound = d2[:, h2.index("drag_bound_W")]
+        axes[0].plot(d2[:, h2.index("wind_speed_m_s")], bound, "--", color="tab:red",
+                     label="drag-device bound (4/27)·C_D·½ρAv³")
+        axes[0].set_yscale("log")
+    axes[0].set_xlabel("wind speed at reference height (m/s)")
+    axes[0].set_ylabel("power (W)")
+    axes[0].legend(fontsize=7, loc="lower right")
+    axes[1].bar(v, share, width=0.8 * (v[1] - v[0]) if v.size > 1 else 0.4, color="tab:green")
+    axes[1].set_xlabel("wind speed bin (m/s)")
+    axes[1].set_ylabel("AEP per bin (kWh)")
+    axes[1].set_title(f"AEP {share.sum():.3g} kWh (IEC 61400-12-1 method of bins)", fontsize=9)
+    return png_bytes(fig)
+
+
+def convergence_png(result: dict, tables: dict) -> bytes:
+    header, rows = tables["convergence"]
+    data = np.asarray(rows, dtype=float)
+    fig, ax = new_figure(6.5, 3.4)
+    ax.semilogy(data[:, 0], np.abs(data[:, 2]) + 1e-20, label="primal infeasibility")
+    ax.semilogy(data[:, 0], np.abs(data[:, 3]) + 1e-20, label="dual infeasibility")
+    ax.set_xlabel("IPOPT iteration (final solve)")
+    ax.set_ylabel("infeasibility (scaled)")
+    ax.set_title(f"IPOPT: {result['solver']['status']}", fontsize=9)
+    ax.legend(fontsize=7)
+    return png_bytes(fig)
+
+
+def design_figures(result: dict, tables: dict) -> dict[str, bytes]:
+    figs = {}
+    if tables.get("aep_per_bin") and tables["aep_per_bin"][1]:
+        figs["fig_power_curve.png"] = design_power_png(result, tables)
+    if tables.get("convergence") and tables["convergence"][1]:
+        figs["fig_convergence.png"] = convergence_png(result, tables)
+    return figs

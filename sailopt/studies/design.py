@@ -88,6 +88,25 @@ def _platform_check(sol: dn.DesignSolution, spec: dn.DesignSpec, params):
     return kappa, rows
 
 
+def _aep_shares(study, spec, out) -> list[float]:
+    """Each bin's share of the AEP (J): the method of bins is linear in the power curve, so the
+    share of bin j is AEP(P with only P_j kept)."""
+    w = study.site.wind
+    if w.distribution == "rayleigh":
+        def cdf(v):
+            return wind.rayleigh_cdf(v, w.mean_m_s)
+    else:
+        def cdf(v):
+            return wind.weibull_cdf(v, w.scale_m_s, w.shape)
+    speeds = list(spec.bin_speeds_m_s)
+    shares = []
+    for j in range(len(speeds)):
+        unit = [0.0] * len(speeds)
+        unit[j] = float(out["power_W"][j])
+        shares.append(float(wind.aep_method_of_bins_J(speeds, unit, cdf)))
+    return shares
+
+
 def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = False,
                **_options):
     specs, params, limits, bounds, start = problem_inputs(study)
@@ -154,6 +173,16 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
           out["work_friction_J"][j], out["mean_sail_speed_m_s"][j],
           out["leg_force_swing_N"][j], out["spring_deflection_m"][j]]
          for j, (v, beta, u, s) in enumerate(_bins(shown, spec))])
+    hist = shown.history
+    bundle.add_table("convergence", ["iteration", "objective_scaled", "primal_infeasibility",
+                                     "dual_infeasibility"],
+                     [[i, o, p, d] for i, (o, p, d) in enumerate(zip(
+                         hist.get("obj", []), hist.get("inf_pr", []), hist.get("inf_du", []),
+                         strict=True))])
+    bundle.add_table("aep_per_bin", ["wind_speed_m_s", "power_W", "aep_share_J"],
+                     [[v, float(out["power_W"][j]), share] for j, (v, share) in
+                      enumerate(zip(spec.bin_speeds_m_s, _aep_shares(study, spec, out),
+                                    strict=True))])
     bundle.add_table("legs_at_poses", ["alpha_deg", "tilt_deg", *[f"L{i}_m" for i in
                                                                   range(1, 7)],
                                        "condition_number"], pose_rows)
