@@ -13,7 +13,7 @@ site:
   iec_class: IV                     # V_ref 30 m/s, V_e50 = 42 m/s (IEC 61400-2)
 objective: aep
 n_sails: [1, 2]
-n_wind_directions: 6
+n_wind_directions: 12
 bins: {first_m_s: 1.0, last_m_s: 12.0, width_m_s: 0.5}   # 12 m/s: ASSUMPTION, fold above
 bounds:
   outer_diameter_m: [2.0, 8.0]      # 8 m: largest practical sail (as in seed_1kw_sizing)

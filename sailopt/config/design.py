@@ -63,7 +63,9 @@ class DesignStart(Strict):
 class DesignLimits(Strict):
     """Limits: leg stroke window (m), leg force rating (N), spring stroke (m), condition number,
     cost budget (cost units), minimum AEP (J), moving mass (kg), tilt limit β (deg), the IEC
-    61400-2 load safety factor on the survival load and the folded-sail fraction of area."""
+    61400-2 load safety factor on the survival load and the folded-sail fraction of area;
+    ``sampling_margin_m`` (m) tightens the leg-length window inside the NLP, which samples only
+    ``n_wind_directions`` directions, so the limits also hold between the samples."""
 
     leg_length_min_m: Length = 0.5
     leg_length_max_m: Length = 3.0
@@ -75,6 +77,7 @@ class DesignLimits(Strict):
     mass_max_kg: Positive = 1000.0
     tilt_deg: Annotated[float, Field(gt=0, le=30, allow_inf_nan=False)] = 10.0
     load_safety_factor: Annotated[float, Field(ge=1, le=5, allow_inf_nan=False)] = 1.35
+    sampling_margin_m: Annotated[float, Field(ge=0, le=0.5, allow_inf_nan=False)] = 0.01
 
     @model_validator(mode="after")
     def _window(self):

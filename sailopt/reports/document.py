@@ -7,12 +7,11 @@ from the files of a result directory."""
 from __future__ import annotations
 
 import base64
-import csv
 import html
 import json
 from pathlib import Path
 
-from ..studies.results import atomic_write_text, to_json_text
+from ..studies.results import atomic_write_text, load_tables, to_json_text
 
 FIGURE_CAPTIONS = {
     "fig_leg_forces.png": "Leg forces against wind direction, envelope over the tilts (quasi-static)",
@@ -193,31 +192,6 @@ def report_files(result: dict, tables: dict) -> dict[str, bytes]:
     files["report.md"] = report_markdown(result, figs).encode("utf-8")
     files["report.html"] = report_html(result, figs).encode("utf-8")
     return files
-
-
-TEXT_COLUMNS = {"case", "model", "status", "return_status", "label", "warm", "claim", "source",
-                "paper", "unit", "verdict", "sailopt_as_printed", "consistent_model"}
-
-
-def _cell(column: str, value: str):
-    if column in TEXT_COLUMNS:
-        return value
-    try:
-        return float(value)
-    except ValueError:
-        return value
-
-
-def load_tables(result_dir: Path) -> dict:
-    tables = {}
-    for path in sorted(result_dir.glob("*.csv")):
-        with path.open(newline="", encoding="utf-8") as fh:
-            rows = list(csv.reader(fh))
-        if rows:
-            header = rows[0]
-            body = [[_cell(h, v) for h, v in zip(header, r, strict=True)] for r in rows[1:]]
-            tables[path.stem] = (header, body)
-    return tables
 
 
 def regenerate_report(result_dir: str | Path) -> list[Path]:

@@ -24,6 +24,7 @@ from ..physics.platform import (
     tilt_pose,
 )
 from . import build
+from .results import load_tables
 
 REL_TOL = 1e-6  # recorded figures must be reproduced to this relative tolerance
 
@@ -38,9 +39,11 @@ class Check:
     note: str = ""
 
 
-def _limit(name, value, upper=None, lower=None, unit="", note="") -> Check:
-    ok = math.isfinite(value) and (upper is None or value <= upper) and (
-        lower is None or value >= lower)
+def _limit(name, value, upper=None, lower=None, unit="", note="", rel_tol=1e-6) -> Check:
+    """A limit check with the solvers' relative tolerance (a binding limit is met, not broken)."""
+    ok = math.isfinite(value) and (upper is None or value <= upper + rel_tol * max(1, abs(upper))
+                                   ) and (lower is None
+                                          or value >= lower - rel_tol * max(1, abs(lower)))
     return Check(name, float(value), upper if upper is not None else lower, unit, bool(ok), note)
 
 
@@ -119,6 +122,75 @@ def _check_simulation(result: dict, study, kind: str) -> list[Check]:
     return checks
 
 
+def _check_design(result: dict, study, tables: dict) -> list[Check]:
+    """Design results: platform kinematics at the optimum on a 4× denser grid of wind
+    directions and five tilts per side (numpy, physics.platform), κ by SVD, the AEP re-integrated
+    from the recorded power per bin by the IEC method of bins, every bin's power below its
+    drag-device bound."""
+    from ..physics import platform as pf
+    from ..physics import wind
+
+    d = {k: v["value"] for k, v in result["design"].items() if isinstance(v, dict)}
+    lim = study.limits
+    geom = pf.PlatformGeometry.octahedral(d["upper_side_m"], d["lower_side_m"],
+                                          d["platform_height_m"])
+    pivot = float(result["kpis"]["mass_centre_height_m"])
+    n_alpha = 4 * study.n_wind_directions
+    lmin, lmax, kmax = math.inf, -math.inf, 0.0
+    beta = math.radians(lim.tilt_deg)
+    for k in range(n_alpha):
+        alpha = 2 * math.pi * k / n_alpha
+        for j in range(-5, 6):
+            p, R = pf.tilt_pose(geom, alpha, beta * j / 5, pivot)
+            L = pf.leg_lengths_m(geom, p, R)
+            lmin, lmax = min(lmin, float(L.min())), max(lmax, float(L.max()))
+            kmax = max(kmax, pf.condition_number(geom, p, R))
+    checks = [
+        _limit(f"condition number on {n_alpha}×11 poses (SVD)", kmax,
+               upper=lim.condition_number_max),
+        _limit(f"shortest leg on {n_alpha}×11 poses", lmin, lower=lim.leg_length_min_m, unit="m"),
+        _limit(f"longest leg on {n_alpha}×11 poses", lmax, upper=lim.leg_length_max_m, unit="m"),
+    ]
+    h, rows = tables["power_per_bin"]
+    col = {name: [float(r[i]) for r in rows] for i, name in enumerate(h)}
+    for v, pw, bound in zip(col["wind_speed_m_s"], col["power_W"], col["drag_bound_W"],
+                            strict=True):
+        checks.append(_limit(f"bin {v:g} m/s power within the drag-device bound", pw,
+                             upper=bound * (1 + 1e-9), unit="W"))
+    w = study.site.wind
+    if w.distribution == "rayleigh":
+        def cdf(x):
+            return wind.rayleigh_cdf(x, w.mean_m_s)
+    else:
+        def cdf(x):
+            return wind.weibull_cdf(x, w.scale_m_s, w.shape)
+    aep = float(wind.aep_method_of_bins_J(col["wind_speed_m_s"], col["power_W"], cdf))
+    checks.append(_reproduced("AEP from the power per bin", aep, result["kpis"]["aep_J"], "J"))
+    return checks
+
+
+def _check_pareto(result: dict) -> list[Check]:
+    """Pareto results: every point's recorded status, and the dominance labels recomputed from
+    the recorded objectives."""
+    from ..problems.pareto import FrontPoint, mark_front
+
+    front = result["front"]
+    pts = [FrontPoint(p["epsilon"], p["n_sails"], p["status"], p["return_status"], p["aep_J"],
+                      p["cost"], p["peak_leg_force_N"], p["iterations"], p["warm"], [], [], [],
+                      {}) for p in front]
+    labels = mark_front(pts)
+    checks = [Check("dominance labels recomputed", float(sum(a != p["label"] for a, p in
+                                                            zip(labels, front, strict=True))),
+                    0.0, "points", labels == [p["label"] for p in front])]
+    for p in front:
+        if p["status"] == "optimal":
+            checks.append(_limit(f"point ε = {p['epsilon']:.6g}: cost within its budget",
+                                 p["cost"], upper=p["epsilon"] * (1 + 1e-6)))
+    checks.append(Check("no failed point", float(sum(p["status"] != "optimal" for p in front)),
+                        0.0, "points", all(p["status"] == "optimal" for p in front)))
+    return checks
+
+
 def _audit_checks(result: dict, study) -> list[Check]:
     """Re-run the audit of every figure sailopt claims (the seeds' own figures stay flagged in the
     result and are not sailopt's claims)."""
@@ -153,7 +225,8 @@ def certify(result_dir: str | Path) -> tuple[list[Check], dict]:
                     f"status {result.get('status')!r}")]
     status = str(result.get("solver", {}).get("status", ""))
     checks.append(Check("solver status", 0.0, None, "-",
-                        status in ("success", "Solve_Succeeded") or status.startswith("not appl"),
+                        status in ("success", "Solve_Succeeded", "Solved_To_Acceptable_Level")
+                        or status.startswith("not appl"),
                         status))
     checks += [Check(f"recorded constraint: {c['name']}", c["value"], c["upper"] if c["upper"]
                      is not None else c["lower"], c["unit"], bool(c["satisfied"]))
@@ -163,6 +236,10 @@ def certify(result_dir: str | Path) -> tuple[list[Check], dict]:
         checks += _check_sizing(result, study)
     elif kind in ("simulate", "control"):
         checks += _check_simulation(result, study, kind)
+    elif kind == "design":
+        checks += _check_design(result, study, load_tables(d))
+    elif kind == "pareto":
+        checks += _check_pareto(result)
     checks += _audit_checks(result, study)
     return checks, result
 

@@ -57,7 +57,10 @@ def problem_inputs(study: DesignStudy):
     v_e50 = float(wind.extreme_wind_ve50_m_s(cls, 1.0, 1.0))  # at hub height; sheared in the NLP
     params = [build.air_density_kg_m3(site), *dist, v_e50, study.limits.load_safety_factor]
     lim = study.limits
-    limits = {"leg_length_min_m": lim.leg_length_min_m, "leg_length_max_m": lim.leg_length_max_m,
+    # the NLP samples n_wind_directions; the margin covers the leg-length peaks between samples
+    # (the certificate checks the true limits on a 4× denser grid)
+    limits = {"leg_length_min_m": lim.leg_length_min_m + lim.sampling_margin_m,
+              "leg_length_max_m": lim.leg_length_max_m - lim.sampling_margin_m,
               "spring_stroke_m": lim.spring_stroke_m,
               "condition_number_max": lim.condition_number_max, "cost_budget": lim.cost_budget,
               "aep_min_J": lim.aep_min_J, "mass_max_kg": lim.mass_max_kg}
@@ -116,9 +119,12 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
     spec = specs[[s.n_sails for s in sols].index(shown.n_sails)]
     rho = params[0]
     out = shown.outputs
+    # IPOPT meets each row to its tolerance on the SCALED row: allow 1e-6 of the row's scale
+    row_scale = dn.design_nlp(spec)._row_scale
     constraints = [constraint(n, v, None if not math.isfinite(lo) else lo,
-                              None if not math.isfinite(hi) else hi, un, tol=1e-6)
-                   for n, v, lo, hi, un in shown.rows]
+                              None if not math.isfinite(hi) else hi, un, tol=1e-6,
+                              abs_tol=1e-6 * float(sc))
+                   for (n, v, lo, hi, un), sc in zip(shown.rows, row_scale, strict=True)]
     kappa, pose_rows = _platform_check(shown, spec, params)
     constraints.append(constraint("condition number at home (numpy SVD re-check)", kappa, None,
                                   study.limits.condition_number_max, "-"))
@@ -150,7 +156,8 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
     kpis = {"aep_J": out["aep_J"], "aep_kWh": out["aep_J"] / _KWH_J, "cost_proxy": out["cost"],
             "peak_leg_force_N": shown.value("leg_force_design_N"),
             "power_per_bin_W": list(out["power_W"]), "moving_mass_kg": out["mass_kg"],
-            "period_s": out["period_s"], "planform_area_total_m2": out["planform_area_m2"],
+            "period_s": out["period_s"], "mass_centre_height_m": out["mass_centre_m"],
+            "planform_area_total_m2": out["planform_area_m2"],
             "breakdown_angle_deg": math.degrees(out["breakdown_angle_rad"]),
             "condition_number_home": kappa, "objective": study.objective,
             "by_n_sails": {str(s.n_sails): {"status": s.return_status,

@@ -171,13 +171,39 @@ def quantity(value: Any, unit: str, description: str = "") -> dict:
 
 
 def constraint(name: str, value: float, lower: float | None, upper: float | None, unit: str,
-               tol: float = 1e-9) -> dict:
-    """A constraint record; ``satisfied`` allows a relative slack ``tol``."""
-    scale = max(1.0, abs(value))
-    ok = (lower is None or value >= lower - tol * scale) and (
-        upper is None or value <= upper + tol * scale)
+               tol: float = 1e-9, abs_tol: float = 0.0) -> dict:
+    """A constraint record; ``satisfied`` allows a relative slack ``tol`` (of max(1, |value|))
+    plus an absolute slack ``abs_tol`` in the constraint's unit (a solver's tolerance on a row
+    whose bounds are zero)."""
+    slack = tol * max(1.0, abs(value)) + abs_tol
+    ok = (lower is None or value >= lower - slack) and (upper is None or value <= upper + slack)
     margin = min([x for x in (
         None if lower is None else value - lower,
         None if upper is None else upper - value) if x is not None], default=None)
     return {"name": name, "value": value, "lower": lower, "upper": upper, "unit": unit,
             "satisfied": bool(ok), "margin": margin}
+
+
+TEXT_COLUMNS = {"case", "model", "status", "return_status", "label", "warm", "claim", "source",
+                "paper", "unit", "verdict", "sailopt_as_printed", "consistent_model"}
+
+
+def _cell(column: str, value: str):
+    if column in TEXT_COLUMNS:
+        return value
+    try:
+        return float(value)
+    except ValueError:
+        return value
+
+
+def load_tables(result_dir: Path) -> dict:
+    tables = {}
+    for path in sorted(result_dir.glob("*.csv")):
+        with path.open(newline="", encoding="utf-8") as fh:
+            rows = list(csv.reader(fh))
+        if rows:
+            header = rows[0]
+            body = [[_cell(h, v) for h, v in zip(header, r, strict=True)] for r in rows[1:]]
+            tables[path.stem] = (header, body)
+    return tables
