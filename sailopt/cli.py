@@ -76,6 +76,20 @@ def _cmd_report(args) -> int:
     return 0
 
 
+def _cmd_regenerate(args) -> int:
+    """Re-run every study of a folder into results/<name>, the shipped results' one command."""
+    studies = sorted(Path(args.studies).glob("*.yaml"))
+    if not studies:
+        raise StudyInputError(f"--studies: no *.yaml study files in {args.studies!r}")
+    worst = 0
+    for path in studies:
+        ns = argparse.Namespace(study=str(path), out=None, quiet=True, resume=False,
+                                workers=None, scheduler=None)
+        print(f"== {path.name}")
+        worst = max(worst, _cmd_run(ns))
+    return worst
+
+
 def _cmd_check(args) -> int:
     from .studies.certificate import certify, format_checks
 
@@ -125,6 +139,10 @@ def build_parser() -> argparse.ArgumentParser:
     rp = sub.add_parser("report", help="regenerate report.html / report.md of a result directory")
     rp.add_argument("result_dir", help="a result directory written by 'sailopt run'")
     rp.set_defaults(func=_cmd_report)
+
+    g = sub.add_parser("regenerate", help="re-run every study in a folder into results/<name>")
+    g.add_argument("--studies", default="studies", help="folder of study files (default studies)")
+    g.set_defaults(func=_cmd_regenerate)
 
     c = sub.add_parser("check", help="re-check a result independently (exit 0 only if all hold)")
     c.add_argument("result_dir", help="a result directory written by 'sailopt run'")

@@ -135,6 +135,8 @@ class DesignStudyFields(Strict):
     n_sails: Annotated[list[Annotated[int, Field(ge=1, le=8)]],
                        Field(min_length=1, max_length=8)] = [1]
     n_wind_directions: Annotated[int, Field(ge=3, le=36)] = 6
+    max_iterations: Annotated[int, Field(ge=1, le=100000)] = 1000
+    """IPOPT's iteration limit; a solve stopped there is reported as not converged."""
     bins: WindBins = WindBins()
     bounds: DesignBounds = DesignBounds()
     start: DesignStart = DesignStart()

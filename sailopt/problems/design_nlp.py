@@ -55,6 +55,15 @@ _FORCE_ROW_N = 1e4
 _WORK_ROW_J = 100.0
 
 
+def status_of(return_status: str) -> str:
+    """sailopt's status of an IPOPT return status: "optimal" only for success (or IPOPT's
+    acceptable level); "infeasible" when IPOPT says so; "not_converged" for everything else
+    (iteration limit, restoration failure, invalid numbers, ...)."""
+    if return_status in SUCCESS:
+        return "optimal"
+    return "infeasible" if "Infeasible" in return_status else "not_converged"
+
+
 @dataclass(frozen=True)
 class DesignSpec:
     """What fixes the NLP's graph. ``distribution``: "rayleigh" (p: mean, unused) or "weibull"
@@ -70,6 +79,7 @@ class DesignSpec:
     operating_wind_max_m_s: float | None = None
     constants: dm.ModelConstants = dm.ModelConstants()
     hours_per_year: float = 8760.0
+    max_iterations: int = 1000
 
     def __post_init__(self):
         if isinstance(self.n_sails, bool) or not isinstance(self.n_sails, int) or self.n_sails < 1:
@@ -354,7 +364,8 @@ class DesignNLP:
     def solver(self, warm: bool) -> ca.Function:
         """IPOPT with exact Hessian; the warm one starts from the given primal-dual point."""
         if warm not in self._solvers:
-            ipopt = {"print_level": 0, "max_iter": 1000, "tol": 1e-8, "acceptable_tol": 1e-6,
+            ipopt = {"print_level": 0, "max_iter": self.spec.max_iterations, "tol": 1e-8,
+                     "acceptable_tol": 1e-6,
                      "mu_strategy": "adaptive", "sb": "yes"}
             if warm:
                 ipopt.update({"warm_start_init_point": "yes", "warm_start_bound_push": 1e-9,
@@ -422,8 +433,7 @@ class DesignNLP:
         wall = time.perf_counter() - t0
         stats = solver.stats()
         rs = stats.get("return_status", "unknown")
-        status = ("optimal" if rs in SUCCESS else "infeasible" if "Infeasible" in rs
-                  else "not_converged")
+        status = status_of(rs)
         xs = bk.to_numpy(sol["x"])
         result = self._solution(status, rs, int(stats.get("iter_count", -1)), wall,
                                 xs, bk.to_numpy(sol["lam_x"]), bk.to_numpy(sol["lam_g"]), params,

@@ -165,7 +165,9 @@ def convergence_png(result: dict, tables: dict) -> bytes:
 
 
 def design_figures(result: dict, tables: dict) -> dict[str, bytes]:
-    figs = {}
+    from .sizing_plots import design_3d_png
+
+    figs = {"fig_station_3d.png": design_3d_png(result)}
     if tables.get("aep_per_bin") and tables["aep_per_bin"][1]:
         figs["fig_power_curve.png"] = design_power_png(result, tables)
     if tables.get("convergence") and tables["convergence"][1]:

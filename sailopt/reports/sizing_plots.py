@@ -99,6 +99,22 @@ def _draw_station(ax, geom, p, R, sail_outer_m, sail_inner_m, aero_height_m, tit
     ax.set_box_aspect((1, 1, (geom.height_m + aero_height_m + 1) / (2 * span)))
 
 
+def station_drawing_png(geom, pivot_height_m: float, sail_outer_m: float, sail_inner_m: float,
+                        aero_height_m: float, tilt_rad: float, caption: str) -> bytes:
+    """Platform, legs, mast and one sail ring at home and tilted by ``tilt_rad`` downwind."""
+    fig, _ = new_figure(8.0, 5.2)
+    fig.clf()
+    for i, (phi, title) in enumerate(((0.0, "home pose"),
+                                      (tilt_rad, f"tilted {math.degrees(tilt_rad):.1f}° "
+                                                 "downwind, α = 0"))):
+        ax = fig.add_subplot(1, 2, i + 1, projection="3d")
+        p, R = tilt_pose(geom, 0.0, phi, pivot_height_m)
+        _draw_station(ax, geom, p, R, sail_outer_m, sail_inner_m, aero_height_m, title)
+        ax.view_init(elev=12, azim=-30)
+    fig.suptitle(caption, fontsize=8)
+    return png_bytes(fig)
+
+
 def station_3d_png(result: dict) -> bytes:
     study = parse_study_dict(result["study"], "result.json")
     geom = build.platform_geometry(study.platform)
@@ -106,18 +122,25 @@ def station_3d_png(result: dict) -> bytes:
     aero_h = wb.aero_centre_height_m or wb.mast_length_m
     sail = result["design"]["sails_by_speed"][0]
     beta = math.radians(max(study.loads.tilt_deg, result["design"]["breakdown_angle"]["value"]))
-    fig, _ = new_figure(8.0, 4.6)
-    fig.clf()
-    for i, (phi, title) in enumerate(((0.0, "home pose"),
-                                      (beta, f"tilted {math.degrees(beta):.1f}° downwind, α = 0"))):
-        ax = fig.add_subplot(1, 2, i + 1, projection="3d")
-        p, R = tilt_pose(geom, 0.0, phi, wb.mass_centre_height_m)
-        _draw_station(ax, geom, p, R, sail["outer_diameter_m"], sail["inner_diameter_m"], aero_h,
-                      title)
-        ax.view_init(elev=12, azim=-30)
-    fig.suptitle(f"one of {sail['n_sails']} sails (D = {sail['outer_diameter_m']:.2f} m) drawn at "
-                 "the aerodynamic centre; legs orange, upper platform blue", fontsize=8)
-    return png_bytes(fig)
+    return station_drawing_png(
+        geom, wb.mass_centre_height_m, sail["outer_diameter_m"], sail["inner_diameter_m"], aero_h,
+        beta, f"one of {sail['n_sails']} sails (D = {sail['outer_diameter_m']:.2f} m) drawn at "
+        "the aerodynamic centre; legs orange, upper platform blue")
+
+
+def design_3d_png(result: dict) -> bytes:
+    from ..physics.platform import PlatformGeometry
+
+    d = {k: v["value"] for k, v in result["design"].items() if isinstance(v, dict)}
+    geom = PlatformGeometry.octahedral(d["upper_side_m"], d["lower_side_m"],
+                                       d["platform_height_m"])
+    beta = math.radians(result["study"]["limits"]["tilt_deg"])
+    return station_drawing_png(
+        geom, result["kpis"]["mass_centre_height_m"], d["outer_diameter_m"],
+        d["inner_diameter_m"], d["mast_length_m"], beta,
+        f"optimum: {int(d['n_sails'])} sail(s) of D = {d['outer_diameter_m']:.2f} m, mast "
+        f"{d['mast_length_m']:.2f} m, platform a/b/H = {d['upper_side_m']:.2f}/"
+        f"{d['lower_side_m']:.2f}/{d['platform_height_m']:.2f} m")
 
 
 def sizing_figures(result: dict, tables: dict) -> dict[str, bytes]:

@@ -48,7 +48,8 @@ def problem_inputs(study: DesignStudy):
     specs = [dn.DesignSpec(n_sails=n, bin_speeds_m_s=study.bins.speeds(),
                            tilt_limit_rad=study.tilt_rad, distribution=site.wind.distribution,
                            n_alpha=study.n_wind_directions, objective=study.objective,
-                           constants=k) for n in sorted(set(study.n_sails))]
+                           constants=k, max_iterations=study.max_iterations)
+             for n in sorted(set(study.n_sails))]
     if site.wind.distribution == "rayleigh":
         dist = (site.wind.mean_m_s, 0.0)
     else:
