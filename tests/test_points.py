@@ -118,3 +118,69 @@ def test_same_study_twice_serial_and_two_workers_byte_identical(tmp_path):
         subprocess.run(_cli("run", str(study), "--out", str(out), "--quiet", *extra), check=True)
         texts.append(to_json_text(_result_without_run(out)))
     assert texts[0] == texts[1] == texts[2]
+
+
+def test_existing_scheduler_address_matches_serial():
+    """--scheduler: points sent to an already running Dask scheduler (a real local cluster
+    started here, reached by its address) give the serial answer."""
+    from dask.distributed import LocalCluster
+
+    payloads = [{"x": float(i)} for i in range(5)]
+    serial = run_points("sq", payloads, square, Execution(quiet=True))
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster:
+        remote = run_points("sq", payloads, square,
+                            Execution(scheduler=cluster.scheduler_address, quiet=True))
+    assert remote.results == serial.results
+
+
+def test_unreachable_scheduler_is_a_clear_input_error():
+    import pytest
+
+    from sailopt.errors import StudyInputError
+
+    with pytest.raises(StudyInputError, match="--scheduler: cannot reach"):
+        run_points("sq", [{"x": 1.0}], square,
+                   Execution(scheduler="tcp://127.0.0.1:9", quiet=True))
+
+
+def _small_pareto(tmp_path) -> Path:
+    text = (ROOT / "studies" / "pareto_aep_cost.yaml").read_text().replace(
+        "n_points: 16", "n_points: 7")
+    path = tmp_path / "pareto_small.yaml"
+    path.write_text(text)
+    return path
+
+
+def test_pareto_sigkill_at_random_moments_then_resume(tmp_path):
+    """SIGKILL a Pareto run after a random number of stored points (seeded, so the test is
+    reproducible), resume it — twice: nothing lost, nothing repeated, the front equals the
+    uninterrupted run's."""
+    import random
+
+    rng = random.Random(20261213)
+    study = _small_pareto(tmp_path)
+    ref = tmp_path / "ref"
+    subprocess.run(_cli("run", str(study), "--out", str(ref), "--quiet"), check=True)
+    out = tmp_path / "killed"
+    store = points_folder(out)
+    stored_before = 0
+    for _ in range(2):
+        target = rng.randint(stored_before + 1, 6)
+        args = ["run", str(study), "--out", str(out), "--quiet"]
+        proc = subprocess.Popen(_cli(*args, *(["--resume"] if stored_before else [])))
+        deadline = time.time() + 180
+        while time.time() < deadline and proc.poll() is None:
+            if store.is_dir() and len(list(store.glob("pareto-*.json"))) >= target:
+                break
+            time.sleep(0.02)
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait()
+        stored = len(list(store.glob("pareto-*.json")))
+        assert stored >= stored_before  # nothing lost
+        stored_before = stored
+    assert not (out / "result.json").exists()
+    subprocess.run(_cli("run", str(study), "--out", str(out), "--quiet", "--resume"), check=True)
+    res = json.loads((out / "result.json").read_text())
+    assert res["run"]["pareto_points_reused"] == stored_before  # nothing repeated
+    assert _result_without_run(out) == _result_without_run(ref)
