@@ -45,6 +45,14 @@ def wind_at_height_m_s(site: SiteConfig, v_ref_m_s, z_m):
     return wind.shear_log_law(v_ref_m_s, z_m, sh.reference_height_m, sh.roughness_m)
 
 
+def site_cdf(site: SiteConfig):
+    """The site's cumulative wind-speed distribution F(v) (v in m/s at the reference height)."""
+    w = site.wind
+    if w.distribution == "rayleigh":
+        return lambda v: wind.rayleigh_cdf(v, w.mean_m_s)
+    return lambda v: wind.weibull_cdf(v, w.scale_m_s, w.shape)
+
+
 def sail_proportions(cfg: SailConfig) -> sail.TorusSail:
     with section("sail"):
         if cfg.proportions == "custom":

@@ -157,14 +157,8 @@ def _check_design(result: dict, study, tables: dict) -> list[Check]:
                             strict=True):
         checks.append(_limit(f"bin {v:g} m/s power within the drag-device bound", pw,
                              upper=bound * (1 + 1e-9), unit="W"))
-    w = study.site.wind
-    if w.distribution == "rayleigh":
-        def cdf(x):
-            return wind.rayleigh_cdf(x, w.mean_m_s)
-    else:
-        def cdf(x):
-            return wind.weibull_cdf(x, w.scale_m_s, w.shape)
-    aep = float(wind.aep_method_of_bins_J(col["wind_speed_m_s"], col["power_W"], cdf))
+    aep = float(wind.aep_method_of_bins_J(col["wind_speed_m_s"], col["power_W"],
+                                          build.site_cdf(study.site)))
     checks.append(_reproduced("AEP from the power per bin", aep, result["kpis"]["aep_J"], "J"))
     return checks
 

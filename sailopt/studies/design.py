@@ -95,13 +95,7 @@ def _platform_check(sol: dn.DesignSolution, spec: dn.DesignSpec, params):
 def _aep_shares(study, spec, out) -> list[float]:
     """Each bin's share of the AEP (J): the method of bins is linear in the power curve, so the
     share of bin j is AEP(P with only P_j kept)."""
-    w = study.site.wind
-    if w.distribution == "rayleigh":
-        def cdf(v):
-            return wind.rayleigh_cdf(v, w.mean_m_s)
-    else:
-        def cdf(v):
-            return wind.weibull_cdf(v, w.scale_m_s, w.shape)
+    cdf = build.site_cdf(study.site)
     speeds = list(spec.bin_speeds_m_s)
     shares = []
     for j in range(len(speeds)):
