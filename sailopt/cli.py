@@ -41,6 +41,12 @@ def _cmd_run(args) -> int:
         raise StudyInputError("--workers and --scheduler: give one of them, not both")
     study = load_study(args.study)
     out = Path(args.out) if args.out else Path("results") / study.name
+    try:  # an unusable output folder is found before the study runs, not after
+        if out.exists() and not out.is_dir():
+            raise StudyInputError(f"--out: {str(out)!r} exists and is not a folder")
+        out.resolve().parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise StudyInputError(f"--out: cannot use {str(out)!r} ({exc.strerror})") from None
     ex = Execution(out_dir=out.resolve(), resume=args.resume, workers=args.workers,
                    scheduler=args.scheduler, quiet=args.quiet)
     t0 = time.perf_counter()
@@ -70,8 +76,10 @@ def _cmd_report(args) -> int:
         raise StudyInputError("no result.json in this folder", str(d))
     try:
         written = regenerate_report(d)
-    except (json.JSONDecodeError, KeyError, ValueError) as exc:
-        raise StudyInputError(f"result.json is not a usable sailopt result ({exc})", str(d)) from None
+    except (json.JSONDecodeError, KeyError, ValueError, TypeError, AttributeError,
+            IndexError) as exc:
+        raise StudyInputError(f"result.json is not a usable sailopt result ({exc!r})",
+                              str(d)) from None
     print(f"report regenerated: {', '.join(p.name for p in written)}")
     return 0
 

@@ -69,3 +69,13 @@ def test_consistent_figure_flagged_fails_audit():
 def test_bad_area_rejected():
     with pytest.raises(ValueError, match="reference area 'x'"):
         audit_power("p", "s", 1.0, 3.0, 1.2, {"x": 0.0})
+
+
+def test_non_finite_power_is_flagged_not_passed():
+    """NaN compares False against every bound, so it must be flagged explicitly."""
+    from sailopt.problems.audit import FLAG_NONFINITE
+
+    (ln,) = audit_power("mean power", "sailopt consistent", float("nan"), 5.0, 1.225,
+                        {"sail planform": 10.0}, {"sail planform": 0.1})
+    assert FLAG_NONFINITE in ln.flags
+    assert audit_summary([ln])["verdict"] == "fail"

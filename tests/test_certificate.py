@@ -66,3 +66,13 @@ def test_unusable_folder_exit_2(tmp_path, capsys):
     (tmp_path / "result.json").write_text("{not json")
     assert main(["check", str(tmp_path)]) == 2
     assert "not a usable sailopt result" in capsys.readouterr().err
+
+
+def test_incomplete_or_non_mapping_result_exit_2(tmp_path, capsys):
+    d = _copy(tmp_path, "seed_1kw_sizing")
+    _edit(d, lambda r: r.pop("kpis"))
+    assert main(["check", str(d)]) == 2
+    assert "lacks what a 'sizing' result records" in capsys.readouterr().err
+    (d / "result.json").write_text("[]")
+    assert main(["check", str(d)]) == 2
+    assert main(["report", str(d)]) == 2

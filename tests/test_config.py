@@ -116,3 +116,21 @@ def test_every_shipped_study_validates():
 def test_bench_unknown_name_exit_2(capsys):
     assert main(["bench", "--only", "no_such_bench"]) == 2
     assert "unknown benchmark" in capsys.readouterr().err
+
+
+def test_unusable_out_folder_is_refused_before_running(tmp_path, capsys):
+    (tmp_path / "afile").write_text("x")
+    code = main(["run", str(ROOT / "studies" / "seed_reproduction.yaml"), "--out",
+                 str(tmp_path / "afile" / "sub")])
+    assert code == 2 and "--out: cannot use" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(("extra", "message"), [
+    ("simulation: {duration_s: 0.005, step_s: 0.005}\n", "at least two steps"),
+    ("simulation: {duration_s: 1.0, step_s: 0.005}\ncontroller: {period_s: 0.0123}\n",
+     "whole number of simulation.step_s"),
+])
+def test_simulation_timing_errors_named(extra, message):
+    kind = "control" if "controller" in extra else "simulate"
+    msg = _err(f"kind: {kind}\nname: t\n" + extra)
+    assert message in msg

@@ -87,8 +87,8 @@ def _accepted_or_named(data) -> bool:
         parse_study_dict(data, "fuzz")
         return True
     except StudyInputError as exc:
-        assert exc.problems and all(isinstance(p, str) and p for p in exc.problems)
-        assert "Traceback" not in str(exc)
+        # every problem line names a field path (or the file-level problem) before its colon
+        assert exc.problems and all(isinstance(p, str) and ": " in p for p in exc.problems)
         return False
 
 
@@ -116,18 +116,21 @@ def test_arbitrary_yaml_text_never_crashes(text):
         parse_study_text(text)
 
 
-@pytest.mark.parametrize("text", [
-    "kind: sizing\nname: x\nsite: &a {air_density_kg_m3: 1.2}\nplatform: *a\n",
-    "kind: sizing\nname: !!python/name:os.system x\n",
-    "kind: !!binary aGVsbG8=\nname: x\n",
-    "kind: sizing\nname: x\nsizing: {design_wind_speeds_m_s: []}\n",
-    "kind: sizing\nname: ../../etc\n",
-    "kind: sizing\nname: x\nsizing: {design_wind_speeds_m_s: [" + ", ".join(["3.0"] * 500) + "]}\n",
+@pytest.mark.parametrize(("text", "field"), [
+    ("kind: sizing\nname: x\nsite: &a {air_density_kg_m3: 1.2}\nplatform: *a\n",
+     "platform.air_density_kg_m3: unknown key"),
+    ("kind: sizing\nname: !!python/name:os.system x\n", "not valid YAML"),
+    ("kind: !!binary aGVsbG8=\nname: x\n", "kind:"),
+    ("kind: sizing\nname: x\nsizing: {design_wind_speeds_m_s: []}\n",
+     "sizing.design_wind_speeds_m_s:"),
+    ("kind: sizing\nname: ../../etc\n", "name:"),
+    ("kind: sizing\nname: x\nsizing: {design_wind_speeds_m_s: [" + ", ".join(["3.0"] * 500)
+     + "]}\n", "sizing.design_wind_speeds_m_s:"),
 ])
-def test_anchors_tags_empty_huge_and_path_names_rejected_by_name(text):
+def test_anchors_tags_empty_huge_and_path_names_rejected_by_name(text, field):
     with pytest.raises(StudyInputError) as exc:
         parse_study_text(text)
-    assert ":" in str(exc.value)
+    assert field in str(exc.value)
 
 
 @st.composite

@@ -49,9 +49,11 @@ def test_mass_properties_from_materials():
 def test_turbulent_record_is_seeded():
     """Same seed, same record; another seed, another record; mean close to the configured mean."""
     a = _study("simulate_turbulent")
-    b = _study("simulate_turbulent", "")
+    b = _study("simulate_turbulent")
     w1, w2 = wind_record(a, 2000, 11.0), wind_record(b, 2000, 11.0)
     np.testing.assert_array_equal(w1, w2)
+    # 10 s of a Kaimal record with σ ≈ 1.2 m/s: the sample mean stays within a few σ of 6 m/s
+    assert abs(w1.mean() - a.wind.mean_m_s) < 3.0
     other = parse_study_text((ROOT / "studies" / "simulate_turbulent.yaml").read_text()
                              .replace("seed: 1", "seed: 2"))
     assert not np.array_equal(w1, wind_record(other, 2000, 11.0))

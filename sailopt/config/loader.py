@@ -78,7 +78,10 @@ def load_study(path: str | Path) -> StudyCommon:
     if size > MAX_STUDY_BYTES:
         raise StudyInputError(f"file is {size} bytes; a study may be at most {MAX_STUDY_BYTES}",
                               source)
-    raw = p.read_bytes()
+    try:
+        raw = p.read_bytes()
+    except OSError as exc:
+        raise StudyInputError(f"cannot read the file ({exc.strerror})", source) from None
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:

@@ -98,6 +98,8 @@ class SimulationConfig(Strict):
     def _steps_bounded(self):
         if self.duration_s / self.step_s > 2_000_000:
             raise ValueError("duration_s / step_s must be at most 2,000,000 steps")
+        if self.duration_s < 2 * self.step_s:
+            raise ValueError("duration_s must be at least two steps (2·step_s)")
         return self
 
 
@@ -134,6 +136,8 @@ class ControllerConfig(Strict):
     guard_damping_Nm_s_rad: NonNegative = 2.0e4
     hold_heave: bool = True
     rated_speed_m_s: Positive | None = 8.0
+    max_infeasible_fraction: Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)] = 0.01
+    """Largest share of control steps whose QP may return a least-violation (or refused) answer."""
     schedule_wind_speeds_m_s: Annotated[
         list[Annotated[float, Field(ge=0, le=60, allow_inf_nan=False)]], Field(max_length=60)
     ] = []

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from .base import Fraction, Length, Name, Positive, Strict
 from .design import DesignStudyFields, ParetoConfig
@@ -115,6 +115,17 @@ class ControlStudy(StudyCommon, SimulateStudyFields):
     kind: Literal["control"]
     controller: ControllerConfig = ControllerConfig()
     sweep: SweepConfig = SweepConfig()
+
+    @model_validator(mode="after")
+    def _control_period_whole_steps(self):
+        step = self.simulation.step_s
+        ratio = self.controller.period_s / step
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+            raise ValueError(f"controller.period_s must be a whole number of simulation.step_s "
+                             f"({step} s)")
+        if self.sweep.wind_speeds_m_s and self.sweep.duration_s < 2 * step:
+            raise ValueError("sweep.duration_s must be at least two simulation steps")
+        return self
 
 
 class DesignStudy(StudyCommon, DesignStudyFields):

@@ -3,6 +3,7 @@ bound on each stated reference area, and flagged loudly when it breaks one."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 
 from ..physics.limits import (
@@ -13,6 +14,7 @@ from ..physics.limits import (
 
 FLAG_BETZ = "EXCEEDS BETZ LIMIT"
 FLAG_DRAG = "EXCEEDS DRAG-DEVICE BOUND"
+FLAG_NONFINITE = "NOT A FINITE NUMBER"
 
 
 @dataclass(frozen=True)
@@ -53,6 +55,8 @@ def audit_power(figure: str, source: str, power_W: float, wind_speed_m_s: float,
         cd = drag_coefficients.get(name)
         bound = None if cd is None else float(drag_device_power_coefficient_max(cd))
         flags = []
+        if not (math.isfinite(cp) and math.isfinite(float(power_W))):
+            flags.append(FLAG_NONFINITE)  # NaN compares False against every bound: flag it
         if cp > BETZ_POWER_COEFFICIENT:
             flags.append(FLAG_BETZ)
         if bound is not None and cp > bound:

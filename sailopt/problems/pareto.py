@@ -6,7 +6,7 @@ and marked, never dropped."""
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -31,6 +31,8 @@ class FrontPoint:
     lam_x: list[float]
     lam_g: list[float]
     design: dict
+    bins: list = field(default_factory=list)  # per bin: [wind at sail m/s, power W, C_D,max]
+    planform_area_m2: float = 0.0
 
     @property
     def ok(self) -> bool:
@@ -44,12 +46,27 @@ class FrontPoint:
         return cls(**d)
 
 
-def _point(eps: float, sol: dn.DesignSolution, warm: bool, iterations: int) -> FrontPoint:
+def _point(eps: float, sol: dn.DesignSolution, warm: bool, iterations: int,
+           status: str) -> FrontPoint:
     design = {n: float(sol.value(n)) for n in dn.DESIGN_NAMES}
-    return FrontPoint(float(eps), sol.n_sails, sol.status, sol.return_status,
-                      float(sol.outputs["aep_J"]), float(sol.outputs["cost"]),
+    out = sol.outputs
+    bins = [[float(out["wind_at_sail_m_s"][j]), float(out["power_W"][j]),
+             float(out["drag_coefficient_max"][j])] for j in range(len(out["power_W"]))]
+    return FrontPoint(float(eps), sol.n_sails, status, sol.return_status,
+                      float(out["aep_J"]), float(out["cost"]),
                       float(sol.value("leg_force_design_N")), int(iterations), warm,
-                      sol.x.tolist(), sol.lam_x.tolist(), sol.lam_g.tolist(), design)
+                      sol.x.tolist(), sol.lam_x.tolist(), sol.lam_g.tolist(), design, bins,
+                      float(out["planform_area_m2"]))
+
+
+def rows_hold(nlp: dn.DesignNLP, sol: dn.DesignSolution, rel_tol: float = 1e-6) -> bool:
+    """Every constraint row of ``sol`` (re-evaluated after the windage trim) within its bounds,
+    to ``rel_tol`` of the row's scale — IPOPT's tolerance on the scaled rows."""
+    for (_, v, lo, hi, _), sc in zip(sol.rows, nlp._row_scale, strict=True):
+        slack = rel_tol * float(sc)
+        if v < lo - slack or v > hi + slack:
+            return False
+    return True
 
 
 def epsilon_chain(spec: dn.DesignSpec, params, limits: dict, bounds: dict, design0: dict,
@@ -76,7 +93,9 @@ def epsilon_chain(spec: dn.DesignSpec, params, limits: dict, bounds: dict, desig
             cold = dn.solve_design(spec, params, lim, bounds, design0)
             iters += sum(st["iterations"] for st in cold.stages)
             sol, used_warm = cold, False
-        point = _point(eps, sol, used_warm, iters)
+        # a point whose rows do not hold after the post-solve trim is not a result
+        status = sol.status if not sol.ok or rows_hold(nlp, sol) else "violated_after_trim"
+        point = _point(eps, sol, used_warm, iters, status)
         points.append(point)
         if point.ok:
             last = point

@@ -198,6 +198,8 @@ def regenerate_report(result_dir: str | Path) -> list[Path]:
     """Rewrite the report files of an existing result directory (each file atomically)."""
     d = Path(result_dir)
     result = json.loads((d / "result.json").read_text(encoding="utf-8"))
+    if not isinstance(result, dict):
+        raise TypeError("result.json must hold a mapping")
     written = []
     for name, data in report_files(result, load_tables(d)).items():
         path = d / name

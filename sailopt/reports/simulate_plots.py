@@ -109,7 +109,12 @@ def pareto_png(result: dict, tables: dict) -> bytes:
               "failed": ("s", "tab:red", "failed (not converged)")}
     for label, (marker, colour, text) in styles.items():
         pts = [p for p in front if p["label"] == label]
-        if pts:
+        if not pts:
+            continue
+        if label == "failed":  # no figures for a failed point: mark its budget on the axis
+            ax.scatter([p["epsilon"] for p in pts], [0.0] * len(pts), marker=marker,
+                       color=colour, label=text + " (at its ε)", zorder=3, clip_on=False)
+        else:
             ax.scatter([p["cost"] for p in pts], [p["aep_J"] / 3.6e6 for p in pts],
                        marker=marker, color=colour, label=text, zorder=3)
     good = [p for p in front if p["label"] == "pareto"]

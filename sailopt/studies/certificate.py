@@ -169,9 +169,9 @@ def _check_pareto(result: dict) -> list[Check]:
     from ..problems.pareto import FrontPoint, mark_front
 
     front = result["front"]
-    pts = [FrontPoint(p["epsilon"], p["n_sails"], p["status"], p["return_status"], p["aep_J"],
-                      p["cost"], p["peak_leg_force_N"], p["iterations"], p["warm"], [], [], [],
-                      {}) for p in front]
+    pts = [FrontPoint(p["epsilon"], p["n_sails"], p["status"], p["return_status"],
+                      p["aep_J"] or 0.0, p["cost"] or 0.0, p["peak_leg_force_N"] or 0.0,
+                      p["iterations"], p["warm"], [], [], [], {}) for p in front]
     labels = mark_front(pts)
     checks = [Check("dominance labels recomputed", float(sum(a != p["label"] for a, p in
                                                             zip(labels, front, strict=True))),
@@ -208,33 +208,39 @@ def certify(result_dir: str | Path) -> tuple[list[Check], dict]:
     d = Path(result_dir)
     try:
         result = json.loads((d / "result.json").read_text(encoding="utf-8"))
+        if not isinstance(result, dict):
+            raise TypeError("result.json must hold a mapping")
         study = parse_study_dict(result["study"], str(d / "result.json"))
     except FileNotFoundError:
         raise StudyInputError("no result.json in this folder", str(d)) from None
     except (ValueError, KeyError, TypeError) as exc:
         raise StudyInputError(f"result.json is not a usable sailopt result ({exc})", str(d)) \
             from None
-    checks = [Check("recorded status", 0.0, None, "-",
-                    result.get("status") in ("feasible", "reproduced"),
-                    f"status {result.get('status')!r}")]
-    status = str(result.get("solver", {}).get("status", ""))
-    checks.append(Check("solver status", 0.0, None, "-",
-                        status in ("success", "Solve_Succeeded", "Solved_To_Acceptable_Level")
-                        or status.startswith("not appl"),
-                        status))
-    checks += [Check(f"recorded constraint: {c['name']}", c["value"], c["upper"] if c["upper"]
-                     is not None else c["lower"], c["unit"], bool(c["satisfied"]))
-               for c in result.get("constraints", [])]
-    kind = result.get("kind")
-    if kind == "sizing":
-        checks += _check_sizing(result, study)
-    elif kind in ("simulate", "control"):
-        checks += _check_simulation(result, study, kind)
-    elif kind == "design":
-        checks += _check_design(result, study, load_tables(d))
-    elif kind == "pareto":
-        checks += _check_pareto(result)
-    checks += _audit_checks(result, study)
+    try:
+        checks = [Check("recorded status", 0.0, None, "-",
+                        result.get("status") in ("feasible", "reproduced"),
+                        f"status {result.get('status')!r}")]
+        status = str(result.get("solver", {}).get("status", ""))
+        checks.append(Check("solver status", 0.0, None, "-",
+                            status in ("success", "Solve_Succeeded", "Solved_To_Acceptable_Level")
+                            or status.startswith("not appl"),
+                            status))
+        checks += [Check(f"recorded constraint: {c['name']}", c["value"], c["upper"] if c["upper"]
+                         is not None else c["lower"], c["unit"], bool(c["satisfied"]))
+                   for c in result.get("constraints", [])]
+        kind = result.get("kind")
+        if kind == "sizing":
+            checks += _check_sizing(result, study)
+        elif kind in ("simulate", "control"):
+            checks += _check_simulation(result, study, kind)
+        elif kind == "design":
+            checks += _check_design(result, study, load_tables(d))
+        elif kind == "pareto":
+            checks += _check_pareto(result)
+        checks += _audit_checks(result, study)
+    except (KeyError, TypeError, IndexError, AttributeError) as exc:
+        raise StudyInputError(f"result.json lacks what a {result.get('kind')!r} result records "
+                              f"({exc!r})", str(d)) from None
     return checks, result
 
 

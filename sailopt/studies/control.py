@@ -72,7 +72,7 @@ def control_sweep_point(payload: dict, base_dir: Path | None = None) -> dict:
 
     study = parse_study_dict(payload["study"], "sweep point")
     v = float(payload["wind_speed_m_s"])
-    loop, model, _, x0 = closed_loop_for(study, base_dir)
+    loop, model, sail, x0 = closed_loop_for(study, base_dir)
     step, c = study.simulation.step_s, study.controller
     n = int(round(study.sweep.duration_s / step))
     w_study = study.model_copy(update={"wind": study.wind.model_copy(update={"mean_m_s": v})})
@@ -83,7 +83,13 @@ def control_sweep_point(payload: dict, base_dir: Path | None = None) -> dict:
     row = [v, math.degrees(float(r.tilt_rad.max())), _swing_deg(lg),
            float(np.mean(r.electrical_power_W[half])), float(np.mean(r.windage[half])),
            lg.infeasible_fraction, float(r.preloads_m.min()), float(r.preloads_m.max())]
-    return dict(zip(SWEEP_COLUMNS, row, strict=True))
+    # every sweep run gets the simulate study's own checks and physics audit
+    checked = simulation_outcome(w_study, model, sail, r, rec).bundle.result
+    failed = [x["name"] for x in checked["constraints"] if not x["satisfied"]]
+    if checked["audit"]["verdict"] != "pass":
+        failed.append("physics audit")
+    return dict(zip(SWEEP_COLUMNS, row, strict=True)) | {"failed_checks": failed,
+                                                         "audit": checked["audit"]["lines"]}
 
 
 def run_control(study: ControlStudy, base_dir: Path | None = None, quiet: bool = False,
@@ -110,6 +116,18 @@ def run_control(study: ControlStudy, base_dir: Path | None = None, quiet: bool =
     if sweep_rows:
         cons.append(constraint("peak tilt over the wind-speed sweep",
                                max(r[1] for r in sweep_rows), None, sim_cfg.tilt_limit_deg, "deg"))
+    cons.append(constraint("QP least-violation or refused steps, main run",
+                           log.infeasible_fraction, None, c.max_infeasible_fraction, "-"))
+    if swept.results:
+        cons.append(constraint("QP least-violation or refused steps, worst sweep run",
+                               max(p["qp_infeasible_fraction"] for p in swept.results), None,
+                               c.max_infeasible_fraction, "-"))
+        bad = [f"{p['wind_speed_m_s']:g} m/s: {', '.join(p['failed_checks'])}"
+               for p in swept.results if p["failed_checks"]]
+        cons.append(constraint("sweep runs failing their simulate checks or audit",
+                               float(len(bad)), None, 0.0, "-"))
+        result["sweep_failed_checks"] = bad
+        result["audit"]["lines"] += [ln for p in swept.results for ln in p["audit"]]
     if below_fold:
         cons.append(constraint("smallest tilt swing below the fold speed (oscillation sustained)",
                                min(r[2] for r in below_fold), study.sweep.min_tilt_swing_deg,

@@ -16,7 +16,9 @@ from pathlib import Path
 
 from ..config.loader import parse_study_dict
 from ..config.studies import ParetoStudy
+from ..problems.audit import audit_power, audit_summary
 from ..problems.pareto import FrontPoint, epsilon_chain, mark_front
+from . import build
 from .design import problem_inputs
 from .points import Execution, run_points
 from .registry import StudyOutcome, register
@@ -119,7 +121,22 @@ def run_pareto(study: ParetoStudy, base_dir: Path | None = None, quiet: bool = F
     failures = []
     if n_pareto == 0:
         failures.append("no converged point on the front")
-    status = "feasible" if not failures else "infeasible"
+    if n_failed:
+        failures.append(f"{n_failed} point(s) did not converge (kept on the front, marked "
+                        "'failed')")
+    audit_lines = []
+    for p in front:
+        if p.ok:
+            for v_sail, power, cd in p.bins:
+                audit_lines += audit_power(f"ε {p.epsilon:.6g}: {v_sail:.3g} m/s at the sail",
+                                           "sailopt consistent", power, v_sail,
+                                           float(result_density(study)),
+                                           {"sail planform": p.planform_area_m2},
+                                           {"sail planform": cd})
+    audit = audit_summary(audit_lines)
+    if audit["verdict"] != "pass":
+        failures.append("physics audit")
+    status = ("feasible" if not failures else "not_converged" if n_failed else "infeasible")
     result = {
         "study": study_json, "kind": study.kind, "status": status,
         "design": {"chosen_point": quantity(chosen, "-", "index of the chosen design on the front "
@@ -130,13 +147,15 @@ def run_pareto(study: ParetoStudy, base_dir: Path | None = None, quiet: bool = F
                  "total_iterations": iterations,
                  "chosen_aep_kWh": front[chosen].aep_J / _KWH_J if chosen is not None else None,
                  "chosen_cost": front[chosen].cost if chosen is not None else None},
+        # a failed point keeps its place on the front but no figures: its iterate is not a result
         "front": [{"epsilon": p.epsilon, "n_sails": p.n_sails, "label": lab, "status": p.status,
-                   "return_status": p.return_status, "aep_J": p.aep_J, "cost": p.cost,
-                   "peak_leg_force_N": p.peak_leg_force_N, "iterations": p.iterations,
-                   "warm": p.warm} for p, lab in zip(front, labels, strict=True)],
-        "constraints": [], "audit": {"verdict": "pass", "flagged_consistent": 0,
-                                     "flagged_seed_figures": 0, "lines": []},
-        "solver": {"status": "success" if not failures else "failed",
+                   "return_status": p.return_status,
+                   "aep_J": p.aep_J if p.ok else None, "cost": p.cost if p.ok else None,
+                   "peak_leg_force_N": p.peak_leg_force_N if p.ok else None,
+                   "iterations": p.iterations, "warm": p.warm}
+                  for p, lab in zip(front, labels, strict=True)],
+        "constraints": [], "audit": audit,
+        "solver": {"status": "success" if not n_failed else "not converged at some points",
                    "name": "ipopt, ε-constraint chain", "warm_start": study.pareto.warm_start,
                    "total_iterations": iterations},
         "versions": versions()}
@@ -159,6 +178,10 @@ def run_pareto(study: ParetoStudy, base_dir: Path | None = None, quiet: bool = F
         f"  chosen: point {chosen}" if chosen is not None else "  no design chosen"])
     return StudyOutcome(bundle, text, ok=not failures, failures=failures,
                         run_notes={"pareto_points_reused": reused})
+
+
+def result_density(study) -> float:
+    return build.air_density_kg_m3(study.site)
 
 
 def _choose(front: list[FrontPoint], labels: list[str]) -> int | None:
