@@ -39,6 +39,7 @@ limits:
   mass_max_kg: 1000.0
   tilt_deg: 10.0                    # β ≈ 10°, seed 000 §3.1
   load_safety_factor: 1.35          # IEC 61400-2, aeroelastic-model route
+  windage_rate_max_per_s: 0.5       # ASSUMPTION: inflate/vent from 10 % to 100 % in 1.8 s
 pareto:
   limit: cost_budget               # ε-constraint on the cost proxy (cost units)
   from_value: 1500.0

@@ -31,7 +31,9 @@ START = {"outer_diameter_m": 5, "inner_diameter_m": 1.26, "section_height_m": 0.
          "mast_length_m": 10, "upper_side_m": 1.2, "lower_side_m": 2.0,
          "platform_height_m": 1.0, "stiffness_N_m": 2e4, "damping_N_s_m": 500,
          "leg_force_design_N": 1e5, "leg_force_static_N": 1e4, "leg_rate_max_m_rad": 2}
-PARAMS = [1.225, 3.5, 0.0, 42.0, 1.35]
+# a fast windage actuator (1000 /s): its period row never binds, so these hand-checkable cases
+# keep the smooth landscape; the slow actuator's row has tests of its own
+PARAMS = [1.225, 3.5, 0.0, 42.0, 1.35, 1000.0]
 SMALL = dn.DesignSpec(n_sails=1, bin_speeds_m_s=(2.0, 4.0, 6.0, 8.0),
                       tilt_limit_rad=math.radians(10), n_alpha=3)
 
@@ -255,3 +257,27 @@ def test_infeasible_study_named_and_exit_1(tmp_path):
 def test_unknown_key_rejected_with_its_name():
     with pytest.raises(StudyInputError, match="bounds.mast_height_m: unknown key"):
         parse_study_dict(_study(bounds={"mast_height_m": [1.0, 2.0]}))
+
+
+def test_slow_actuator_lengthens_the_period():
+    """The windage swings sinusoidally from u_min to u_j once per cycle at most at the actuator's
+    rate r, so every swinging bin needs T ≥ π (u_j − u_min)/r; a stiff start (period 0.36 s) is
+    softened (T ∝ k^−1/2) until that holds at u = 1 (×1.25) or k reaches its lower bound, and
+    the optimum keeps the row in every bin."""
+    params = PARAMS[:5] + [0.5]
+    nlp = dn.design_nlp(SMALL)
+    k0 = START["stiffness_N_m"]
+    x = np.zeros(len(nlp.x_names))
+    x[:len(dn.DESIGN_NAMES)] = [START[n] for n in dn.DESIGN_NAMES]
+    t0 = nlp.evaluate(x, params)[1]["period_s"]
+    need = 1.25 * math.pi * (1.0 - K.vented_windage) / 0.5
+    x0 = dn.initial_guess(nlp, START, params, BOUNDS)
+    k_start = x0[dn.DESIGN_NAMES.index("stiffness_N_m")]
+    assert t0 < need and k_start == pytest.approx(max(BOUNDS["stiffness_N_m"][0],
+                                                      k0 * (t0 / need) ** 2), rel=1e-12)
+    sol = dn.solve_design(SMALL, params, LIMITS, BOUNDS, START)
+    assert sol.ok and sol.outputs["aep_J"] > 1e6
+    nb = len(dn.DESIGN_NAMES)
+    for j in range(SMALL.n_bins):
+        u = sol.x[nb + 3 * j + 1]
+        assert sol.outputs["period_s"] >= math.pi * (u - K.vented_windage) / 0.5 * (1 - 1e-6)

@@ -27,7 +27,10 @@ def test_mark_front_dominance_and_failures():
 def _small(tmp_path, n_points=6, warm=True):
     text = (ROOT / "studies" / "pareto_aep_cost.yaml").read_text()
     text = text.replace("n_points: 16", f"n_points: {n_points}").replace(
-        "warm_start: true", f"warm_start: {'true' if warm else 'false'}")
+        "warm_start: true", f"warm_start: {'true' if warm else 'false'}").replace(
+        # a fast actuator: with the shipped 0.5 /s the landscape has several local optima and
+        # cold and warm chains may end in different ones (the bench reports the shipped front)
+        "windage_rate_max_per_s: 0.5 ", "windage_rate_max_per_s: 1000.0 ")
     path = tmp_path / f"p{n_points}{warm}.yaml"
     path.write_text(text)
     return path

@@ -78,6 +78,8 @@ class DesignLimits(Strict):
     tilt_deg: Annotated[float, Field(gt=0, le=30, allow_inf_nan=False)] = 10.0
     load_safety_factor: Annotated[float, Field(ge=1, le=5, allow_inf_nan=False)] = 1.35
     sampling_margin_m: Annotated[float, Field(ge=0, le=0.5, allow_inf_nan=False)] = 0.01
+    windage_rate_max_per_s: Positive = 0.5
+    """Fastest windage change of the inflate/vent actuator (windage fraction per s)."""
 
     @model_validator(mode="after")
     def _window(self):
@@ -125,6 +127,27 @@ class DesignModelConfig(Strict):
     cost_per_leg_kJ: NonNegative = 1.0
 
 
+class PeriodicModelConfig(Strict):
+    """Collocation of the ``periodic`` power model: ``n_intervals`` per cycle, polynomial
+    ``degree`` (Radau IIA), the free period's bounds (s), a bound on the tilt rate (rad/s) and
+    ``node_margin``: the fraction by which the tilt, spring and leg-force limits are tightened
+    at the collocation nodes, so that they also hold between them (``sailopt check`` samples
+    the re-simulated orbit densely)."""
+
+    n_intervals: Annotated[int, Field(ge=4, le=200)] = 16
+    degree: Annotated[int, Field(ge=1, le=6)] = 3
+    period_min_s: Positive = 1.0
+    period_max_s: Positive = 12.0
+    tilt_rate_max_rad_s: Positive = 20.0
+    node_margin: Annotated[float, Field(ge=0, le=0.2, allow_inf_nan=False)] = 0.01
+
+    @model_validator(mode="after")
+    def _period(self):
+        if self.period_min_s > self.period_max_s:
+            raise ValueError("period_min_s must not exceed period_max_s")
+        return self
+
+
 class DesignStudyFields(Strict):
     """Quasi-static design NLP: maximise AEP (or minimise the cost proxy or the peak leg force)
     over sail, mast, platform, springs, PTO and the per-bin schedule."""
@@ -137,6 +160,10 @@ class DesignStudyFields(Strict):
     n_wind_directions: Annotated[int, Field(ge=3, le=36)] = 6
     max_iterations: Annotated[int, Field(ge=1, le=100000)] = 1000
     """IPOPT's iteration limit; a solve stopped there is reported as not converged."""
+    power_model: Literal["quasi_static", "periodic"] = "quasi_static"
+    """"quasi_static": the seeds' energy-balance cycle; "periodic": each bin's orbit of the
+    tilt dynamics by collocation, started from the quasi-static optimum."""
+    periodic: PeriodicModelConfig = PeriodicModelConfig()
     bins: WindBins = WindBins()
     bounds: DesignBounds = DesignBounds()
     start: DesignStart = DesignStart()

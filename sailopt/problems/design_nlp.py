@@ -17,6 +17,7 @@ Physics: :mod:`sailopt.problems.design_model`.
 from __future__ import annotations
 
 import math
+import re
 import time
 from dataclasses import dataclass, field, replace
 
@@ -31,6 +32,7 @@ from sailopt.physics.body import GRAVITY_M_S2
 from sailopt.physics.rotations import tilt_rotation
 
 from . import design_model as dm
+from . import design_periodic as dp
 
 # name, unit, nominal value (the scale of the NLP variable)
 DESIGN_VARIABLES = (
@@ -43,10 +45,11 @@ DESIGN_VARIABLES = (
 )
 BIN_VARIABLES = (("amplitude_rad", "rad", 0.1), ("windage", "-", 1.0), ("preload_m", "m", 0.05))
 PARAMETERS = ("air_density_kg_m3", "distribution_1", "distribution_2", "survival_wind_m_s",
-              "load_factor")
+              "load_factor", "windage_rate_max_per_s")
 LIMITS = ("leg_length_min_m", "leg_length_max_m", "spring_stroke_m", "condition_number_max",
           "cost_budget", "aep_min_J", "mass_max_kg")
 OBJECTIVES = ("aep", "cost", "peak_leg_force")
+POWER_MODELS = ("quasi_static", "periodic")
 SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 AEP_SCALE_J = 1e8
 COST_SCALE = 1e4
@@ -80,6 +83,10 @@ class DesignSpec:
     constants: dm.ModelConstants = dm.ModelConstants()
     hours_per_year: float = 8760.0
     max_iterations: int = 1000
+    power_model: str = "quasi_static"
+    n_intervals: int = 16
+    degree: int = 3
+    node_margin: float = 0.01
 
     def __post_init__(self):
         if isinstance(self.n_sails, bool) or not isinstance(self.n_sails, int) or self.n_sails < 1:
@@ -96,6 +103,15 @@ class DesignSpec:
             raise ValueError(f"objective must be one of {OBJECTIVES}, got {self.objective!r}")
         if isinstance(self.n_alpha, bool) or not isinstance(self.n_alpha, int) or self.n_alpha < 3:
             raise ValueError(f"n_alpha must be an integer >= 3, got {self.n_alpha!r}")
+        if self.power_model not in POWER_MODELS:
+            raise ValueError(f"power_model must be one of {POWER_MODELS}, got "
+                             f"{self.power_model!r}")
+        if not 0.0 <= self.node_margin < 0.5:
+            raise ValueError(f"node_margin must lie in [0, 0.5), got {self.node_margin!r}")
+        for name, low in (("n_intervals", 4), ("degree", 1)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < low:
+                raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
 
     @property
     def n_bins(self) -> int:
@@ -104,6 +120,16 @@ class DesignSpec:
     @property
     def alphas_rad(self) -> list[float]:
         return [2.0 * math.pi * i / self.n_alpha for i in range(self.n_alpha)]
+
+    @property
+    def periodic(self) -> bool:
+        return self.power_model == "periodic"
+
+    def bin_variables(self) -> list[tuple[str, str, float]]:
+        """(name, unit, scale) of one bin's variables under the power model."""
+        if self.periodic:
+            return dp.bin_layout(self.n_intervals, self.degree)
+        return list(BIN_VARIABLES)
 
 
 @dataclass
@@ -127,6 +153,7 @@ class DesignSolution:
     stages: list[dict] = field(default_factory=list)
     n_sails: int = 1
     history: dict = field(default_factory=dict)  # IPOPT per-iteration obj, inf_pr, inf_du
+    quasi_static: DesignSolution | None = None  # periodic model: the homotopy's first stage
 
     @property
     def ok(self) -> bool:
@@ -152,7 +179,19 @@ class _Rows:
         self.names, self.exprs, self.lower, self.upper, self.units, self.scales = ([] for _ in
                                                                                    range(6))
 
-    def add(self, name, expr, lower, upper, unit, scale):
+    def add(self, name, expr, lower, upper, unit, scale, per_node: int | None = None):
+        """One named row family; a vector expression becomes one row per entry, named by
+        side (2 entries), by node (``per_node`` sides stacked node-major) or by index."""
+        n = expr.numel() if hasattr(expr, "numel") else 1
+        if per_node:
+            m = n // per_node
+            sides = (" (upper side)", " (lower side)") if per_node == 2 else tuple(
+                f" [{i}]" for i in range(per_node))
+            name = [f"{name}, node {i % m}{sides[i // m]}" for i in range(n)]
+        elif n == 2:
+            name = [name + " (upper side)", name + " (lower side)"]
+        elif n > 2:
+            name = [f"{name} [{i}]" for i in range(n)]
         self.names.append(name)
         self.exprs.append(expr)
         self.lower.append(lower)
@@ -164,28 +203,84 @@ class _Rows:
 def _variable_names(spec: DesignSpec) -> list[str]:
     names = [n for n, _, _ in DESIGN_VARIABLES]
     for j in range(spec.n_bins):
-        names += [f"bin{j}_{n}" for n, _, _ in BIN_VARIABLES]
+        names += [f"bin{j}_{n}" for n, _, _ in spec.bin_variables()]
     return names
 
 
 def _variable_scales(spec: DesignSpec) -> np.ndarray:
     return np.array([s for _, _, s in DESIGN_VARIABLES]
-                    + [s for _ in range(spec.n_bins) for _, _, s in BIN_VARIABLES])
+                    + [s for _ in range(spec.n_bins) for _, _, s in spec.bin_variables()])
+
+
+def bin_slices(spec: DesignSpec) -> list[slice]:
+    """Each bin's slice of the variable vector."""
+    nb, m = len(DESIGN_VARIABLES), len(spec.bin_variables())
+    return [slice(nb + m * j, nb + m * (j + 1)) for j in range(spec.n_bins)]
+
+
+_BIN_PREFIX = re.compile(r"^bin\d+_(?:[nk]\d+_)?")
+
+
+def base_name(name: str) -> str:
+    """The bounds key of a variable: the name without its bin, node or interval prefix."""
+    return _BIN_PREFIX.sub("", name)
 
 
 def _wrench(force, moment_arm_aero, f_aero, weight_arm, weight):
     return ca.vertcat(force, ca.cross(moment_arm_aero, f_aero) + ca.cross(weight_arm, weight))
 
 
+def _quasi_static_bins(spec: DesignSpec, t: dict, xb: list, rho, rows: _Rows,
+                       k: dm.ModelConstants):
+    """Rows and outputs of the quasi-static cycle of every bin (design_model.cycle); ``xb[j]``
+    = (β_j, u_j, s_j). Returns (power list, outputs dict of per-bin lists)."""
+    powers, outs = [], {key: [] for key in (
+        "power_W", "power_raw_W", "drag_bound_W", "drag_coefficient_max",
+        "work_open_J", "work_vented_J", "work_friction_J", "work_pto_J", "mean_moment_Nm",
+        "mean_sail_speed_m_s", "preload_target_m", "leg_force_swing_N", "spring_deflection_m")}
+    for j, v in enumerate(spec.bin_speeds_m_s):
+        beta, u, s = (xb[j][i] for i in range(3))
+        v_sail = t["wind_at_sail"][j]
+        cyc = dm.cycle(v_sail, beta, u, rho, t["area"], t["arm"], t["omega"], t["c_phi"],
+                       t["friction_per_rad"], t["aspect_ratio"], t["beta_m"], k)
+        powers.append(cyc.power_W)
+        deflection = t["G"] * (beta + s / t["g_norm"])
+        swing = t["kk"] * deflection + t["c"] * t["G"] * beta * t["omega"]
+        target = t["g_norm"] * cyc.mean_moment_Nm / t["K_phi"]
+        tag = f"bin {v:g} m/s"
+        rows.add(f"{tag}: amplitude within breakdown angle", beta - t["beta_m"], -ca.inf, 0.0,
+                 "rad", 0.01)
+        rows.add(f"{tag}: PTO + friction work within wind work",
+                 cyc.work_pto_J + cyc.work_friction_J - cyc.work_open_J + cyc.work_vented_J,
+                 -ca.inf, 0.0, "J", _WORK_ROW_J)
+        rows.add(f"{tag}: preload centres the swing", s - target, 0.0, 0.0, "m", 0.01)
+        # a sinusoidal windage swing between u_min and u_j once per cycle at the actuator's rate
+        rows.add(f"{tag}: period long enough to open and vent the sail",
+                 math.pi * (u - k.vented_windage) / t["windage_rate"] - 2.0 * math.pi / t["omega"],
+                 -ca.inf, 0.0, "s", 1.0)
+        rows.add(f"{tag}: spring deflection within stroke", deflection, -ca.inf,
+                 "spring_stroke_m", "m", 0.1)
+        rows.add(f"{tag}: leg force (static + swing) within design force",
+                 t["F_qs"] + swing - t["F_des"], -ca.inf, 0.0, "N", _FORCE_ROW_N)
+        for key, val in (("power_W", cyc.power_W),
+                         ("power_raw_W", cyc.power_raw_W), ("drag_bound_W", cyc.drag_bound_W),
+                         ("drag_coefficient_max", cyc.drag_coefficient_max),
+                         ("work_open_J", cyc.work_open_J), ("work_vented_J", cyc.work_vented_J),
+                         ("work_friction_J", cyc.work_friction_J),
+                         ("work_pto_J", cyc.work_pto_J), ("mean_moment_Nm", cyc.mean_moment_Nm),
+                         ("mean_sail_speed_m_s", cyc.mean_sail_speed_m_s),
+                         ("preload_target_m", target), ("leg_force_swing_N", swing),
+                         ("spring_deflection_m", deflection)):
+            outs[key].append(val)
+    return powers, outs
+
+
 def build_expressions(spec: DesignSpec, x, p):
     """(rows, outputs, objective parts) of the model at physical variables x and parameters p."""
     k = spec.constants
     D, d, h, Lm, a, b, H, kk, c, F_des, F_qs, G = (x[i] for i in range(len(DESIGN_VARIABLES)))
-    nb = len(DESIGN_VARIABLES)
-    beta = [x[nb + 3 * j] for j in range(spec.n_bins)]
-    u = [x[nb + 3 * j + 1] for j in range(spec.n_bins)]
-    s = [x[nb + 3 * j + 2] for j in range(spec.n_bins)]
-    rho, dist1, dist2, v_surv, gamma = (p[i] for i in range(len(PARAMETERS)))
+    xb = [x[sl] for sl in bin_slices(spec)]
+    rho, dist1, dist2, v_surv, gamma, rate = (p[i] for i in range(len(PARAMETERS)))
     n = spec.n_sails
     rows = _Rows()
 
@@ -202,48 +297,29 @@ def build_expressions(spec: DesignSpec, x, p):
         g = dm.tilt_leg_rates(J0, l_cm, al)
         sum_g2 = sum_g2 + ca.sumsqr(g) / spec.n_alpha
         sum_abs_g = sum_abs_g + ca.sum1(bk.smooth_abs(g, 1e-4)) / spec.n_alpha
-        for i in range(6):
-            rows.add(f"tilt leg rate bound, leg {i + 1}, alpha {math.degrees(al):.0f} deg",
-                     ca.vertcat(g[i] - G, -g[i] - G), -ca.inf, 0.0, "m/rad", 1.0)
+    # g(α) = J t(α) is linear in (cos α, sin α): max over ALL directions of |g_i| is exactly
+    # |(g_i(0), g_i(π/2))|, so G bounds every wind direction, not only the sampled ones
+    g_0, g_90 = dm.tilt_leg_rates(J0, l_cm, 0.0), dm.tilt_leg_rates(J0, l_cm, 0.5 * math.pi)
+    for i in range(6):
+        rows.add(f"tilt leg rate within G for every wind direction, leg {i + 1}",
+                 g_0[i] ** 2 + g_90[i] ** 2 - G**2, -ca.inf, 0.0, "m²/rad²", 1.0)
     g_norm = ca.sqrt(sum_g2)
     K_phi = dm.tilt_stiffness_Nm_rad(kk, sum_g2, m, l_cm, l_cm)
     omega = ca.sqrt(K_phi / inertia)
     c_phi = c * sum_g2
     friction_per_rad = 4.0 * k.friction_N * sum_abs_g
 
-    powers, outs = [], {key: [] for key in (
-        "wind_at_sail_m_s", "power_W", "power_raw_W", "drag_bound_W", "drag_coefficient_max",
-        "work_open_J", "work_vented_J", "work_friction_J", "work_pto_J", "mean_moment_Nm",
-        "mean_sail_speed_m_s", "preload_target_m", "leg_force_swing_N", "spring_deflection_m")}
-    for j, v in enumerate(spec.bin_speeds_m_s):
-        v_sail = dm.wind_at_height_m_s(float(v), z_sail, k)
-        cyc = dm.cycle(v_sail, beta[j], u[j], rho, area, arm, omega, c_phi, friction_per_rad,
-                       ar, beta_m, k)
-        powers.append(cyc.power_W)
-        deflection = G * (beta[j] + s[j] / g_norm)
-        swing = kk * deflection + c * G * beta[j] * omega
-        target = g_norm * cyc.mean_moment_Nm / K_phi
-        tag = f"bin {v:g} m/s"
-        rows.add(f"{tag}: amplitude within breakdown angle", beta[j] - beta_m, -ca.inf, 0.0,
-                 "rad", 0.01)
-        rows.add(f"{tag}: PTO + friction work within wind work",
-                 cyc.work_pto_J + cyc.work_friction_J - cyc.work_open_J + cyc.work_vented_J,
-                 -ca.inf, 0.0, "J", _WORK_ROW_J)
-        rows.add(f"{tag}: preload centres the swing", s[j] - target, 0.0, 0.0, "m", 0.01)
-        rows.add(f"{tag}: spring deflection within stroke", deflection, -ca.inf,
-                 "spring_stroke_m", "m", 0.1)
-        rows.add(f"{tag}: leg force (static + swing) within design force",
-                 F_qs + swing - F_des, -ca.inf, 0.0, "N", _FORCE_ROW_N)
-        for key, val in (("wind_at_sail_m_s", v_sail), ("power_W", cyc.power_W),
-                         ("power_raw_W", cyc.power_raw_W), ("drag_bound_W", cyc.drag_bound_W),
-                         ("drag_coefficient_max", cyc.drag_coefficient_max),
-                         ("work_open_J", cyc.work_open_J), ("work_vented_J", cyc.work_vented_J),
-                         ("work_friction_J", cyc.work_friction_J),
-                         ("work_pto_J", cyc.work_pto_J), ("mean_moment_Nm", cyc.mean_moment_Nm),
-                         ("mean_sail_speed_m_s", cyc.mean_sail_speed_m_s),
-                         ("preload_target_m", target), ("leg_force_swing_N", swing),
-                         ("spring_deflection_m", deflection)):
-            outs[key].append(val)
+    v_sails = [dm.wind_at_height_m_s(float(v), z_sail, k) for v in spec.bin_speeds_m_s]
+    terms = {"inertia": inertia, "K_phi": K_phi, "c_phi": c_phi, "arm": arm, "area": area,
+             "aspect_ratio": ar, "beta_m": beta_m, "G": G, "g_norm": g_norm, "kk": kk, "c": c,
+             "F_des": F_des, "F_qs": F_qs, "omega": omega, "wind_at_sail": v_sails,
+             "friction_per_rad": friction_per_rad, "friction_moment": 0.25 * friction_per_rad,
+             "windage_rate": rate}
+    if spec.periodic:
+        powers, outs = dp.periodic_bins(spec, terms, xb, rho, rows, k)
+    else:
+        powers, outs = _quasi_static_bins(spec, terms, xb, rho, rows, k)
+    outs["wind_at_sail_m_s"] = v_sails
     power = ca.vertcat(*powers)
     if spec.distribution == "rayleigh":
         def cdf(v):
@@ -307,7 +383,8 @@ def build_expressions(spec: DesignSpec, x, p):
         "inertia_kg_m2": inertia, "tilt_stiffness_Nm_rad": K_phi, "omega_rad_s": omega,
         "period_s": 2.0 * math.pi / omega, "planform_area_m2": area, "aspect_ratio": ar,
         "breakdown_angle_rad": beta_m, "condition_proxy": kappa, "leg_rate_norm_m_rad": g_norm,
-        "home_leg_lengths_m": L0, "leg_stroke_m": stroke,
+        "home_leg_lengths_m": L0, "leg_stroke_m": stroke, "arm_m": arm,
+        "tilt_damping_Nms_rad": c_phi, "tilt_friction_Nm": terms["friction_moment"],
         "survival_drag_N": f_fold})
     return rows, outputs
 
@@ -319,7 +396,7 @@ class DesignNLP:
         self.spec = spec
         self.x_names = _variable_names(spec)
         self.x_units = [u for _, u, _ in DESIGN_VARIABLES] + [
-            u for _ in range(spec.n_bins) for _, u, _ in BIN_VARIABLES]
+            u for _ in range(spec.n_bins) for _, u, _ in spec.bin_variables()]
         self.x_scale = _variable_scales(spec)
         xs = ca.SX.sym("x_scaled", len(self.x_names))
         p = ca.SX.sym("p", len(PARAMETERS))
@@ -346,10 +423,9 @@ class DesignNLP:
         for nm, e, a, b, un, sc in zip(rows.names, rows.exprs, rows.lower, rows.upper,
                                        rows.units, rows.scales, strict=True):
             parts = [e[i] for i in range(e.numel())] if e.numel() > 1 else [e]
-            for i, part in enumerate(parts):
-                suffix = "" if len(parts) == 1 else (" (upper side)" if i == 0 else
-                                                     " (lower side)")
-                names.append(nm + suffix)
+            labels = nm if isinstance(nm, list) else [nm]
+            for label, part in zip(labels, parts, strict=True):
+                names.append(label)
                 exprs.append(part)
                 lo.append(a)
                 hi.append(b)
@@ -362,7 +438,11 @@ class DesignNLP:
         self._row_scale = np.array(scales)
 
     def solver(self, warm: bool) -> ca.Function:
-        """IPOPT with exact Hessian; the warm one starts from the given primal-dual point."""
+        """IPOPT with exact Hessian; the warm one starts from the given primal-dual point. The
+        periodic model has one solver (its build dominates a solve), warm-start options and a
+        monotone barrier: its starts lie near a solution (the adaptive barrier update moved
+        the free-design stage away to the no-swing orbits)."""
+        warm = warm or self.spec.periodic
         if warm not in self._solvers:
             ipopt = {"print_level": 0, "max_iter": self.spec.max_iterations, "tol": 1e-8,
                      "acceptable_tol": 1e-6,
@@ -371,6 +451,8 @@ class DesignNLP:
                 ipopt.update({"warm_start_init_point": "yes", "warm_start_bound_push": 1e-9,
                               "warm_start_mult_bound_push": 1e-9, "warm_start_slack_bound_push":
                               1e-9, "mu_init": 1e-5})
+            if self.spec.periodic:
+                ipopt.update({"mu_strategy": "monotone", "mu_init": 1e-6})
             ipopt.update(self._options)
             self._solvers[warm] = ca.nlpsol("design", "ipopt", self.nlp,
                                             {"ipopt": ipopt, "print_time": False})
@@ -392,7 +474,7 @@ class DesignNLP:
         """Physical bounds per variable name; bin variables by their base name for all bins."""
         lo, hi = [], []
         for name in self.x_names:
-            base = name.split("_", 1)[1] if name.startswith("bin") else name
+            base = base_name(name)
             if base not in bounds:
                 raise ValueError(f"bounds must give {base!r} (lower, upper)")
             a, b = (float(v) for v in bounds[base])
@@ -491,26 +573,106 @@ def design_nlp(spec: DesignSpec) -> DesignNLP:
 
 
 def initial_guess(nlp: DesignNLP, design0: dict, params, bounds) -> np.ndarray:
-    """Physical x0: the given design values, β_j at half the admissible amplitude, u_j = 1,
-    the centring preload of that start and F_qs, G, F_des from the model at the start."""
+    """Physical x0: the given design values, F_qs, G, F_des from the model at the start, and per
+    bin either (quasi-static) β_j at half the admissible amplitude, u_j = 1 and the centring
+    preload, or (periodic) :func:`design_periodic.initial_bin_block`."""
     spec = nlp.spec
     x = np.zeros(len(nlp.x_names))
     for i, name in enumerate(DESIGN_NAMES):
         x[i] = float(design0[name]) if name in design0 else float(np.mean(bounds[name]))
-    nb = len(DESIGN_NAMES)
+    _soften_to_actuator(nlp, x, params, bounds)
     beta_m = float(dm.breakdown_angle_rad(x[0], x[1], x[2], spec.constants.crest_position))
-    for j in range(spec.n_bins):
-        x[nb + 3 * j] = 0.5 * min(beta_m, spec.tilt_limit_rad)
-        x[nb + 3 * j + 1] = 1.0
+    slices = bin_slices(spec)
+    if not spec.periodic:
+        for sl in slices:
+            x[sl.start] = 0.5 * min(beta_m, spec.tilt_limit_rad)
+            x[sl.start + 1] = 1.0
+        _, outs = nlp.evaluate(x, params)
+        x[len(DESIGN_NAMES) + 2::3] = outs["preload_target_m"]
+        return x
     _, outs = nlp.evaluate(x, params)
-    x[nb + 2::3] = outs["preload_target_m"]
+    terms = {"inertia": outs["inertia_kg_m2"], "K_phi": outs["tilt_stiffness_Nm_rad"],
+             "c_phi": outs["tilt_damping_Nms_rad"], "friction_moment": outs["tilt_friction_Nm"],
+             "arm": outs["arm_m"], "area": outs["planform_area_m2"],
+             "aspect_ratio": outs["aspect_ratio"], "beta_m": beta_m, "rho": float(params[0]),
+             "g_norm": outs["leg_rate_norm_m_rad"]}
+    for j, sl in enumerate(slices):
+        x[sl] = dp.initial_bin_block(terms, float(outs["wind_at_sail_m_s"][j]),
+                                     min(beta_m, spec.tilt_limit_rad), bounds["period_s"],
+                                     bounds["windage"], spec.n_intervals, spec.degree,
+                                     spec.constants)
     return x
+
+
+def periodic_start(nlp: DesignNLP, qs: DesignSolution, bounds: dict) -> np.ndarray:
+    """Physical x0 of the periodic NLP from a quasi-static optimum: its design, and per bin the
+    orbit of its cycle (:func:`design_periodic.bin_block_from_cycle`)."""
+    spec = nlp.spec
+    x = np.zeros(len(nlp.x_names))
+    x[:len(DESIGN_NAMES)] = qs.x[:len(DESIGN_NAMES)]
+    period = float(np.clip(qs.outputs["period_s"], *bounds["period_s"]))
+    for sl, qsl in zip(bin_slices(spec), bin_slices(qs_spec(spec)), strict=True):
+        beta, u, s = qs.x[qsl]
+        x[sl] = dp.bin_block_from_cycle(period, beta, u, s, bounds["windage"],
+                                        spec.n_intervals, spec.degree)
+    return x
+
+
+def qs_spec(spec: DesignSpec) -> DesignSpec:
+    """The quasi-static twin of a spec (same structure otherwise)."""
+    return replace(spec, power_model="quasi_static")
+
+
+def _solve_periodic(spec, params, limits, bounds, design0, stages) -> DesignSolution:
+    """The periodic model's homotopy: the quasi-static optimum; its cycles as orbits with the
+    design held; then the design freed, warm-started (a cold start from the study's start is
+    the fallback when the quasi-static NLP fails)."""
+    nlp = design_nlp(spec)
+    qs = solve_design(qs_spec(spec), params, limits, bounds, design0)
+    stages.append(("quasi-static design (start of the homotopy)", qs))
+    if not qs.ok:
+        x0 = initial_guess(nlp, design0, params, bounds)
+        final = nlp.solve(params, limits, bounds, x0)
+        stages.append(("cold start", final))
+        return final
+    x0 = periodic_start(nlp, qs, bounds)
+    held = dict(bounds) | {n: (float(v), float(v)) for n, v in
+                           zip(DESIGN_NAMES, x0[:len(DESIGN_NAMES)], strict=True)}
+    orbits = nlp.solve(params, limits, held, x0)
+    stages.append(("orbits at the quasi-static design", orbits))
+    if not orbits.ok:
+        final = nlp.solve(params, limits, bounds, x0)
+        stages.append(("design free, from the quasi-static cycles", final))
+        return final
+    final = nlp.solve(params, limits, bounds, orbits.x, orbits.lam_x, orbits.lam_g, warm=True)
+    stages.append(("design free, warm from the orbits", final))
+    return final
+
+
+def _soften_to_actuator(nlp: DesignNLP, x: np.ndarray, params, bounds) -> None:
+    """Lower the start's spring stiffness until its period lets the windage actuator swing the
+    full range in half a cycle (×1.25): a start too stiff for the actuator can only vent, has no
+    power, and IPOPT then stops at the no-swing stationary point (T ∝ k^−1/2)."""
+    i = DESIGN_NAMES.index("stiffness_N_m")
+    _, outs = nlp.evaluate(x, params)
+    need = 1.25 * math.pi * (bounds["windage"][1] - nlp.spec.constants.vented_windage) \
+        / float(params[PARAMETERS.index("windage_rate_max_per_s")])
+    if outs["period_s"] < need:
+        x[i] = float(np.clip(x[i] * (outs["period_s"] / need) ** 2, *bounds["stiffness_N_m"]))
 
 
 def solve_design(spec: DesignSpec, params, limits: dict, bounds: dict, design0: dict,
                  relax_force: float = 10.0) -> DesignSolution:
     """Cold solve from the start; if IPOPT fails there, the homotopy: the leg-force rating relaxed
-    ×``relax_force`` first, then the real problem warm-started from that optimum."""
+    ×``relax_force`` first, then the real problem warm-started from that optimum. The periodic
+    model starts from the quasi-static optimum (:func:`_solve_periodic`)."""
+    if spec.periodic:
+        stages: list = []
+        final = _solve_periodic(spec, params, limits, bounds, design0, stages)
+        final.quasi_static = stages[0][1]
+        final.stages = [{"stage": name, "status": s.return_status, "iterations": s.iterations,
+                         "wall_time_s": s.wall_time_s} for name, s in stages]
+        return final
     nlp = design_nlp(spec)
     x0 = initial_guess(nlp, design0, params, bounds)
     final = nlp.solve(params, limits, bounds, x0)
@@ -526,7 +688,7 @@ def solve_design(spec: DesignSpec, params, limits: dict, bounds: dict, design0: 
             stages.append(("warm start from the relaxed optimum", final))
     final.stages = [{"stage": name, "status": s.return_status, "iterations": s.iterations,
                      "wall_time_s": s.wall_time_s} for name, s in stages]
-    if final.ok:
+    if final.ok and not spec.periodic:
         trim_windage(nlp, final, params)
     return final
 

@@ -218,6 +218,38 @@ IPOPT_DEFAULTS = {
 zero multipliers to the warm-start initialisation)."""
 
 
+def collocation_residuals(fn: dict, T, Z, U, p, d, tau, state_scale):
+    """Collocation and continuity rows and the cycle-mean power of one periodic block.
+
+    ``fn`` the functions of :meth:`CycleDynamics.functions`; T the period (s); Z the node states
+    (n_x × N(K+1), column k(K+1) + r = X_kr, r = 0 the interval start); U the controls (n_u × N);
+    p, d parameters and design (columns, repeated over the nodes); ``tau`` the K collocation
+    points; ``state_scale`` (n_x) divides each state's rows. Returns (colloc n_x × NK,
+    continuity n_x × N with the last column the periodicity x(T) = x(0), mean power 1 × 1).
+    Works on MX and SX alike (each per-point function is mapped over the nodes)."""
+    K = len(tau)
+    N = Z.shape[1] // (K + 1)
+    nu = U.shape[0]
+    C, D, Bq = (np.asarray(m) for m in ca.collocation_coeff(list(tau)))
+    eye = np.eye(N)
+    n_c = N * K
+    sym = type(Z)
+    Xc = Z[:, [k * (K + 1) + j for k in range(N) for j in range(1, K + 1)]]
+    Uc = ca.mtimes(U, ca.DM(np.kron(eye, np.ones((1, K))))) if nu else sym(0, n_c)
+    tc = T * ca.DM(((np.arange(N)[:, None] + np.asarray(tau)[None, :]) / N).ravel()).T
+    pc, dc = ca.repmat(p, 1, n_c), ca.repmat(d, 1, n_c)
+    slopes = fn["rhs"].map(n_c)(Xc, Uc, pc, dc, tc)
+    row_scale = ca.DM(1.0 / np.asarray(state_scale, dtype=float))  # rows in nominal units
+    colloc = (ca.mtimes(Z, ca.DM(np.kron(eye, C))) - (T / N) * slopes) \
+        * ca.repmat(row_scale, 1, n_c)
+    ends = ca.mtimes(Z, ca.DM(np.kron(eye, D)))
+    next_starts = Z[:, [((k + 1) % N) * (K + 1) for k in range(N)]]  # k = N−1: periodicity
+    continuity = (ends - next_starts) * ca.repmat(row_scale, 1, N)
+    power = fn["power"].map(n_c)(Xc, Uc, pc, dc, tc)
+    mean_power = ca.mtimes(power, ca.DM(np.tile(Bq.ravel(), N) / N))
+    return colloc, continuity, mean_power
+
+
 class PeriodicCollocation:
     """The collocation NLP of one :class:`CycleDynamics`, built once (module docstring).
 
@@ -279,30 +311,16 @@ class PeriodicCollocation:
         dyn, N, K = self.dynamics, self.n_intervals, self.degree
         fn = dyn.functions()
         head, nz, _ = self._layout()
-        nx, nu = dyn.n_state, dyn.n_control
         T, d = w[0], w[1:head]
-        Z = ca.reshape(w[head:head + nz], nx, N * (K + 1))
-        U = ca.reshape(w[head + nz:], nu, N)
-        C, D, B = (np.asarray(m) for m in ca.collocation_coeff(list(self.tau)))
-        eye = np.eye(N)
-        n_c, n_n = N * K, N * (K + 1)
-        Xc = Z[:, [k * (K + 1) + j for k in range(N) for j in range(1, K + 1)]]
-        Uc = ca.mtimes(U, ca.DM(np.kron(eye, np.ones((1, K))))) if nu else ca.MX(0, n_c)
-        Un = ca.mtimes(U, ca.DM(np.kron(eye, np.ones((1, K + 1))))) if nu else ca.MX(0, n_n)
-        tc = T * ca.DM(((np.arange(N)[:, None] + self.tau[None, :]) / N).ravel()).T
-        pc, dc = ca.repmat(p, 1, n_c), ca.repmat(d, 1, n_c)
-        slopes = fn["rhs"].map(n_c)(Xc, Uc, pc, dc, tc)
-        # each state's rows in units of its nominal magnitude
-        row_scale = ca.DM(1.0 / self._state_scale)
-        colloc = (ca.mtimes(Z, ca.DM(np.kron(eye, C))) - (T / N) * slopes) \
-            * ca.repmat(row_scale, 1, n_c)
-        ends = ca.mtimes(Z, ca.DM(np.kron(eye, D)))
-        next_starts = Z[:, [((k + 1) % N) * (K + 1) for k in range(N)]]  # k = N−1: periodicity
-        continuity = (ends - next_starts) * ca.repmat(row_scale, 1, N)
+        Z = ca.reshape(w[head:head + nz], dyn.n_state, N * (K + 1))
+        U = ca.reshape(w[head + nz:], dyn.n_control, N)
+        colloc, continuity, mean_power = collocation_residuals(
+            fn, T, Z, U, p, d, self.tau, self._state_scale)
+        n_n = N * (K + 1)
+        Un = ca.mtimes(U, ca.DM(np.kron(np.eye(N), np.ones((1, K + 1))))) if dyn.n_control \
+            else ca.MX(0, n_n)
         phase = fn["phase"](Z[:, 0], p)
         path = fn["path"].map(n_n)(Z, Un, ca.repmat(p, 1, n_n), ca.repmat(d, 1, n_n))
-        power = fn["power"].map(n_c)(Xc, Uc, pc, dc, tc)
-        mean_power = ca.mtimes(power, ca.DM(np.tile(B.ravel(), N) / N))
         g = ca.vertcat(ca.vec(colloc), ca.vec(continuity), ca.vec(phase), ca.vec(path))
         return mean_power, g, colloc.numel() + continuity.numel() + phase.numel()
 

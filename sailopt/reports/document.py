@@ -24,6 +24,7 @@ FIGURE_CAPTIONS = {
     "fig_power_curve.png": "Power curve against the drag-device bound, and AEP per wind bin",
     "fig_convergence.png": "IPOPT convergence of the final solve",
     "fig_pareto.png": "Pareto front AEP against cost, the chosen design marked",
+    "fig_orbits.png": "Periodic orbits per wind bin: tilt over one cycle and the windage schedule",
     "fig_fig4_maps.png": "Seed 000 Fig. 4: reaction forces and moments against wind direction and "
                          "tilt, as printed and consistent (quasi-static)",
 }

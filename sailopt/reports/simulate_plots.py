@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .figures import new_figure, png_bytes
+from .figures import new_figure, plt, png_bytes
 
 
 def timeseries_png(result: dict, tables: dict) -> bytes:
@@ -145,6 +145,10 @@ def design_power_png(result: dict, tables: dict) -> bytes:
         bound = d2[:, h2.index("drag_bound_W")]
         axes[0].plot(d2[:, h2.index("wind_speed_m_s")], bound, "--", color="tab:red",
                      label="drag-device bound (4/27)·C_D·½ρAv³")
+        if "power_quasi_static_W" in h2:
+            axes[0].plot(d2[:, h2.index("wind_speed_m_s")],
+                         d2[:, h2.index("power_quasi_static_W")], "s:", color="tab:gray",
+                         label="quasi-static model (homotopy start)")
         axes[0].set_yscale("log")
     axes[0].set_xlabel("wind speed at reference height (m/s)")
     axes[0].set_ylabel("power (W)")
@@ -153,6 +157,29 @@ def design_power_png(result: dict, tables: dict) -> bytes:
     axes[1].set_xlabel("wind speed bin (m/s)")
     axes[1].set_ylabel("AEP per bin (kWh)")
     axes[1].set_title(f"AEP {share.sum():.3g} kWh (IEC 61400-12-1 method of bins)", fontsize=9)
+    return png_bytes(fig)
+
+
+def orbits_png(result: dict) -> bytes:
+    """Each bin's periodic orbit: tilt over one cycle (time / period) and its windage schedule."""
+    orbits = result["orbits"]
+    fig, axes = new_figure(8.0, 3.6, ncols=2)
+    cmap = plt.get_cmap("viridis")
+    for i, o in enumerate(orbits):
+        colour = cmap(i / max(len(orbits) - 1, 1))
+        t = np.asarray(o["node_time_s"]) / o["period_s"]
+        label = f"{o['wind_speed_m_s']:g} m/s, T {o['period_s']:.2g} s"
+        axes[0].plot(t, np.degrees(o["tilt_rad"]), color=colour, lw=1, label=label)
+        w = np.asarray(o["windage"])
+        edges = np.arange(w.size + 1) / w.size
+        axes[1].step(edges, np.append(w, w[-1]), where="post", color=colour, lw=1)
+    axes[0].set_xlabel("time / period")
+    axes[0].set_ylabel("tilt φ (deg)")
+    axes[0].legend(fontsize=6, ncol=2, loc="lower right")
+    axes[1].set_xlabel("time / period")
+    axes[1].set_ylabel("windage u (-)")
+    axes[0].set_title("periodic orbits (collocation nodes)", fontsize=9)
+    axes[1].set_title("windage schedule per interval", fontsize=9)
     return png_bytes(fig)
 
 
@@ -177,4 +204,6 @@ def design_figures(result: dict, tables: dict) -> dict[str, bytes]:
         figs["fig_power_curve.png"] = design_power_png(result, tables)
     if tables.get("convergence") and tables["convergence"][1]:
         figs["fig_convergence.png"] = convergence_png(result, tables)
+    if result.get("orbits"):
+        figs["fig_orbits.png"] = orbits_png(result)
     return figs

@@ -160,6 +160,29 @@ def _check_design(result: dict, study, tables: dict) -> list[Check]:
     aep = float(wind.aep_method_of_bins_J(col["wind_speed_m_s"], col["power_W"],
                                           build.site_cdf(study.site)))
     checks.append(_reproduced("AEP from the power per bin", aep, result["kpis"]["aep_J"], "J"))
+    if study.power_model == "periodic":
+        checks += _check_orbits(result, study, d)
+    return checks
+
+
+def _check_orbits(result: dict, study, d: dict) -> list[Check]:
+    """Every recorded orbit re-simulated, with its Floquet multipliers (studies/orbit_check)."""
+    from . import orbit_check
+    from .design import model_constants
+
+    orbits = result.get("orbits")
+    if not isinstance(orbits, list) or len(orbits) != len(study.bins.speeds()):
+        return [Check("one recorded orbit per wind bin", float(len(orbits or [])),
+                      float(len(study.bins.speeds())), "-", False)]
+    k = model_constants(study)
+    terms = orbit_check.tilt_terms(d, int(d["n_sails"]), study.n_wind_directions, k)
+    limits = d | {"spring_stroke_m": study.limits.spring_stroke_m}
+    rho = build.air_density_kg_m3(study.site)
+    checks = []
+    for orbit in orbits:
+        for name, value, limit, unit, ok in orbit_check.check_orbit(
+                orbit, terms, limits, k, rho, math.radians(study.limits.tilt_deg)):
+            checks.append(Check(name, value, limit, unit, ok))
     return checks
 
 

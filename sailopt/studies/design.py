@@ -16,6 +16,7 @@ from ..problems import design_model as dm
 from ..problems import design_nlp as dn
 from ..problems.audit import audit_power, audit_summary, format_audit
 from . import build
+from . import design_orbits as do
 from .registry import StudyOutcome, register
 from .results import ResultBundle, constraint, quantity, versions
 
@@ -48,7 +49,10 @@ def problem_inputs(study: DesignStudy):
     specs = [dn.DesignSpec(n_sails=n, bin_speeds_m_s=study.bins.speeds(),
                            tilt_limit_rad=study.tilt_rad, distribution=site.wind.distribution,
                            n_alpha=study.n_wind_directions, objective=study.objective,
-                           constants=k, max_iterations=study.max_iterations)
+                           constants=k, max_iterations=study.max_iterations,
+                           power_model=study.power_model,
+                           n_intervals=study.periodic.n_intervals, degree=study.periodic.degree,
+                           node_margin=study.periodic.node_margin)
              for n in sorted(set(study.n_sails))]
     if site.wind.distribution == "rayleigh":
         dist = (site.wind.mean_m_s, 0.0)
@@ -56,7 +60,8 @@ def problem_inputs(study: DesignStudy):
         dist = (site.wind.scale_m_s, site.wind.shape)
     cls = wind.iec61400_2_class(site.iec_class)
     v_e50 = float(wind.extreme_wind_ve50_m_s(cls, 1.0, 1.0))  # at hub height; sheared in the NLP
-    params = [build.air_density_kg_m3(site), *dist, v_e50, study.limits.load_safety_factor]
+    params = [build.air_density_kg_m3(site), *dist, v_e50, study.limits.load_safety_factor,
+              study.limits.windage_rate_max_per_s]
     lim = study.limits
     # the NLP samples n_wind_directions; the margin covers the leg-length peaks between samples
     # (the certificate checks the true limits on a 4× denser grid)
@@ -68,6 +73,11 @@ def problem_inputs(study: DesignStudy):
     bounds = {name: tuple(v) for name, v in study.bounds.model_dump().items()}
     bounds["leg_force_design_N"] = (0.0, lim.leg_force_rating_N)
     bounds["amplitude_rad"] = (0.0, study.tilt_rad)
+    per = study.periodic
+    bounds["period_s"] = (per.period_min_s, per.period_max_s)
+    tilt_nodes = study.tilt_rad * (1.0 - per.node_margin)
+    bounds["tilt_rad"] = (-tilt_nodes, tilt_nodes)
+    bounds["tilt_rate_rad_s"] = (-per.tilt_rate_max_rad_s, per.tilt_rate_max_rad_s)
     return specs, params, limits, bounds, study.start.model_dump()
 
 
@@ -119,7 +129,7 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
     constraints = [constraint(n, v, None if not math.isfinite(lo) else lo,
                               None if not math.isfinite(hi) else hi, un, tol=1e-6,
                               abs_tol=1e-6 * float(sc))
-                   for (n, v, lo, hi, un), sc in zip(shown.rows, row_scale, strict=True)]
+                   for n, v, lo, hi, un, sc in do.folded_rows(shown.rows, row_scale)]
     kappa, pose_rows = _platform_check(shown, spec, params)
     constraints.append(constraint("condition number at home (numpy SVD re-check)", kappa, None,
                                   study.limits.condition_number_max, "-"))
@@ -127,7 +137,7 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
                                   shown.value("leg_force_design_N"), None,
                                   study.limits.leg_force_rating_N, "N", tol=1e-6))
     audit_lines = []
-    for j, (v, _beta, _u, _s) in enumerate(_bins(shown, spec)):
+    for j, v in enumerate(spec.bin_speeds_m_s):
         audit_lines += audit_power(f"bin {v:g} m/s, cycle-mean electrical power",
                                    "sailopt consistent", float(out["power_W"][j]),
                                    float(out["wind_at_sail_m_s"][j]), rho,
@@ -146,12 +156,20 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
     units = dict(zip(dn.DESIGN_NAMES, [u for _, u, _ in dn.DESIGN_VARIABLES], strict=True))
     design = {name: quantity(shown.value(name), units[name]) for name in dn.DESIGN_NAMES}
     design["n_sails"] = quantity(shown.n_sails, "-")
-    design["schedule"] = [{"wind_speed_m_s": v, "amplitude_deg": math.degrees(beta),
-                           "windage": u, "preload_m": s} for v, beta, u, s in _bins(shown, spec)]
+    if spec.periodic:
+        orbit_list = do.orbits(shown, spec)
+        design["schedule"] = [{"wind_speed_m_s": o["wind_speed_m_s"], "period_s": o["period_s"],
+                               "preload_m": o["preload_m"], "windage_min": min(o["windage"]),
+                               "windage_max": max(o["windage"])} for o in orbit_list]
+    else:
+        design["schedule"] = [{"wind_speed_m_s": v, "amplitude_deg": math.degrees(beta),
+                               "windage": u, "preload_m": s}
+                              for v, beta, u, s in _bins(shown, spec)]
     kpis = {"aep_J": out["aep_J"], "aep_kWh": out["aep_J"] / _KWH_J, "cost_proxy": out["cost"],
             "peak_leg_force_N": shown.value("leg_force_design_N"),
             "power_per_bin_W": list(out["power_W"]), "moving_mass_kg": out["mass_kg"],
-            "period_s": out["period_s"], "mass_centre_height_m": out["mass_centre_m"],
+            "period_s": (list(out["orbit_period_s"]) if spec.periodic else out["period_s"]),
+            "power_model": spec.power_model, "mass_centre_height_m": out["mass_centre_m"],
             "planform_area_total_m2": out["planform_area_m2"],
             "breakdown_angle_deg": math.degrees(out["breakdown_angle_rad"]),
             "condition_number_home": kappa, "objective": study.objective,
@@ -162,10 +180,36 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
               "stages": [{k: v for k, v in st.items() if k != "wall_time_s"}
                          for st in shown.stages],
               "note": "wall times are in solver_stats.csv (they differ between runs)"}
-    bundle = ResultBundle(result={
+    result = {
         "study": study.model_dump(mode="json"), "kind": study.kind, "design": design,
         "kpis": kpis, "constraints": constraints, "sensitivities": shown.sensitivities[:40],
-        "audit": audit, "solver": solver, "versions": versions(), "status": status})
+        "audit": audit, "solver": solver, "versions": versions(), "status": status}
+    if spec.periodic:
+        qs = shown.quasi_static
+        result["orbits"] = orbit_list
+        result["quasi_static"] = {"status": qs.return_status, "aep_J": qs.outputs["aep_J"],
+                                  "power_per_bin_W": list(qs.outputs["power_W"])}
+        kpis["aep_quasi_static_kWh"] = qs.outputs["aep_J"] / _KWH_J
+        bundle = ResultBundle(result=result)
+        bundle.add_table("power_per_bin", *do.orbit_table(
+            orbit_list, qs.outputs["power_W"], out["drag_bound_W"], out["wind_at_sail_m_s"]))
+    else:
+        bundle = ResultBundle(result=result)
+        _quasi_static_table(bundle, shown, spec)
+    _common_tables(bundle, shown, sols, study, spec, pose_rows)
+    text = "\n".join([
+        f"design study '{study.name}': {status} ({spec.power_model} power model, IPOPT "
+        f"{shown.return_status}, {sum(st['iterations'] for st in shown.stages)} iterations, "
+        f"n_sails {shown.n_sails})",
+        f"  AEP {out['aep_J'] / _KWH_J:.4g} kWh, cost proxy {out['cost']:.4g}, "
+        f"peak leg force {shown.value('leg_force_design_N'):.4g} N, κ {kappa:.3g}",
+        *[f"  FAILED: {f}" for f in failures],
+        "  physics audit:", "    " + format_audit(audit_lines).replace("\n", "\n    ")])
+    return StudyOutcome(bundle, text, ok=not failures, failures=failures)
+
+
+def _quasi_static_table(bundle: ResultBundle, shown, spec) -> None:
+    out = shown.outputs
     bundle.add_table("power_per_bin", [
         "wind_speed_m_s", "wind_at_sail_m_s", "amplitude_deg", "windage", "preload_m",
         "power_W", "drag_bound_W", "work_open_J", "work_vented_J", "work_friction_J",
@@ -175,6 +219,10 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
           out["work_friction_J"][j], out["mean_sail_speed_m_s"][j],
           out["leg_force_swing_N"][j], out["spring_deflection_m"][j]]
          for j, (v, beta, u, s) in enumerate(_bins(shown, spec))])
+
+
+def _common_tables(bundle: ResultBundle, shown, sols, study, spec, pose_rows) -> None:
+    out = shown.outputs
     hist = shown.history
     bundle.add_table("convergence", ["iteration", "objective_scaled", "primal_infeasibility",
                                      "dual_infeasibility"],
@@ -191,14 +239,6 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
     bundle.add_table("solver_stats", ["n_sails", "stage", "status", "iterations", "wall_time_s"],
                      [[s.n_sails, st["stage"], st["status"], st["iterations"], st["wall_time_s"]]
                       for s in sols for st in s.stages])
-    text = "\n".join([
-        f"design study '{study.name}': {status} (IPOPT {shown.return_status}, "
-        f"{sum(st['iterations'] for st in shown.stages)} iterations, n_sails {shown.n_sails})",
-        f"  AEP {out['aep_J'] / _KWH_J:.4g} kWh, cost proxy {out['cost']:.4g}, "
-        f"peak leg force {shown.value('leg_force_design_N'):.4g} N, κ {kappa:.3g}",
-        *[f"  FAILED: {f}" for f in failures],
-        "  physics audit:", "    " + format_audit(audit_lines).replace("\n", "\n    ")])
-    return StudyOutcome(bundle, text, ok=not failures, failures=failures)
 
 
 

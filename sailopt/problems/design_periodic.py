@@ -1,0 +1,232 @@
+"""The ``periodic`` power model of the design NLP: per wind bin, the working body's periodic orbit
+by direct collocation (free period, :func:`sailopt.problems.periodic.collocation_residuals`),
+with the design variables inside the dynamics.
+
+**Model: the consistent model reduced to its tilt mode.** The body swings in the wind plane about
+its mass centre S (seed 000 §3.2), tilt φ (rad, > 0 downwind), state x = [φ, φ̇]:
+
+    I_S φ̈ = M_a(φ, φ̇, u) − K_φ (φ − φ_n) − c_φ φ̇ − F_φ tanh(φ̇/ω_ε)
+
+* M_a: the aerodynamic moment about S of :func:`sailopt.physics.dynamics.aerodynamic_load`
+  restricted to the plane: sail centre at r_a (sin φ, cos φ) from S, apparent wind
+  w = (v − r_a φ̇ cos φ, r_a φ̇ sin φ) (downwind, up), torus axis n = (sin φ, cos φ), incidence
+  θ = atan2(w·n, |w_t|), F = ½ρ A u |w| (C_D w + (C_L/|w_t|)(|w|² n − (w·n) w)),
+  M_a = r_a (cos φ F_x − sin φ F_z); C_L, C_D the ring-wing coefficients of
+  :func:`design_model.ring_wing_coefficients` on the planform area A with the profile's β_M as
+  stall angle; u ∈ [u_min, 1] the windage, a control per collocation interval.
+* Legs (linearised about home, :mod:`design_model`): leg i stretches g_i (φ − φ_n) with
+  g = ∂L/∂φ; K_φ = k Σ g_i², c_φ = c Σ g_i², F_φ = F_c Σ|g_i| (friction of each leg, smoothed over
+  ω_ε = 0.01 rad/s). By the platform's three-fold symmetry Σ g_i² is the same for every wind
+  direction (tested); Σ|g_i| is averaged over the sampled directions. The bin's preload s (m) in
+  the pattern l_c,i = s g_i/|g| moves the springs' neutral tilt to φ_n = −s/|g|.
+* The pivot is the mass centre, so gravity has no moment (the quasi-static model's choice).
+* Electrical power η_gen c_φ φ̇² (the legs' PTO); its cycle average is the bin's power.
+
+Energy balance of the orbit: ∮ M_a φ̇ dt = ∮ (c_φ φ̇² + F_φ φ̇ tanh(φ̇/ω_ε)) dt (tested).
+
+Per bin j the NLP has the period T_j, the preload s_j, the node states Z_j and the windage of
+each interval U_j; rows: collocation, continuity with periodicity, the phase φ̇(0) = 0 (the cycle
+starts at a turning point), and at every node: tilt within β_M of the profile, spring deflection
+G|φ − φ_n| within the spring stroke, leg force G|k(φ − φ_n) + c φ̇| + F_qs within the design
+force; the windage change between intervals within the actuator's rate × T/N (wrapping
+round the cycle); the cycle-mean power within the drag-device bound (C_D at the study's tilt limit).
+"""
+
+from __future__ import annotations
+
+import math
+
+import casadi as ca
+import numpy as np
+
+from sailopt import backend as bk
+from sailopt.physics.limits import drag_device_power_coefficient_max
+
+from . import design_model as dm
+from .periodic import CycleDynamics, collocation_residuals
+
+TILT_PARAMETERS = ("inertia_kg_m2", "tilt_stiffness_Nm_rad", "tilt_damping_Nms_rad",
+                   "tilt_friction_Nm", "arm_m", "area_m2", "aspect_ratio", "stall_angle_rad",
+                   "air_density_kg_m3", "wind_at_sail_m_s", "neutral_tilt_rad",
+                   "generator_efficiency")
+"""Entries of the tilt model's parameter vector (SI units as named)."""
+TILT_STATE_NAMES = ("tilt_rad", "tilt_rate_rad_s")
+TILT_STATE_SCALE = (0.1, 0.3)
+FRICTION_RATE_RAD_S = 0.01
+"""ω_ε (rad/s) of the smoothed Coulomb friction tanh(φ̇/ω_ε)."""
+
+
+def aero_moment_Nm(phi_rad, rate_rad_s, windage, q, k: dm.ModelConstants):
+    """M_a (N·m, tilt sense) of the planar apparent-wind model (module docstring); ``q`` the
+    parameter vector of :data:`TILT_PARAMETERS` (any indexable, floats or CasADi)."""
+    arm, area, ar, stall, rho, v = (q[i] for i in range(4, 10))
+    s, c = bk.sin(phi_rad), bk.cos(phi_rad)
+    wx = v - arm * rate_rad_s * c
+    wz = arm * rate_rad_s * s
+    eps2 = dm._SPEED_EPS_M_S**2
+    w_n = wx * s + wz * c
+    w2 = wx * wx + wz * wz
+    tx, tz = wx - w_n * s, wz - w_n * c
+    w_t = bk.sqrt(tx * tx + tz * tz + eps2)
+    incidence = bk.arctan2(w_n, w_t)
+    c_lift, c_drag = dm.ring_wing_coefficients(incidence, ar, stall, k)
+    scale = 0.5 * rho * area * windage * bk.sqrt(w2 + eps2)
+    fx = scale * (c_drag * wx + c_lift / w_t * (w2 * s - w_n * wx))
+    fz = scale * (c_drag * wz + c_lift / w_t * (w2 * c - w_n * wz))
+    return arm * (c * fx - s * fz)
+
+
+def tilt_rhs(x, windage, q, k: dm.ModelConstants):
+    """[φ̇, φ̈] (rad/s, rad/s²) of the tilt model at x = [φ, φ̇]."""
+    phi, rate = x[0], x[1]
+    inertia, stiff, damp, fric = q[0], q[1], q[2], q[3]
+    moment = (aero_moment_Nm(phi, rate, windage, q, k) - stiff * (phi - q[10]) - damp * rate
+              - fric * bk.tanh(rate / FRICTION_RATE_RAD_S))
+    if bk.is_symbolic(x, windage, q):
+        return ca.vertcat(rate, moment / inertia)
+    return np.array([float(rate), float(moment / inertia)])
+
+
+def electrical_power_W(x, q):
+    """η_gen c_φ φ̇² (W)."""
+    return q[11] * q[2] * x[1] ** 2
+
+
+def tilt_cycle_dynamics(k: dm.ModelConstants, windage_bounds=(0.1, 1.0)) -> CycleDynamics:
+    """The tilt model as a :class:`CycleDynamics` (p = :data:`TILT_PARAMETERS`, one control:
+    the windage), phase φ̇(0) = 0; used by the design NLP and by the certificate's Floquet
+    check."""
+    return CycleDynamics(
+        rhs=lambda x, u, p, d, t: tilt_rhs(x, u[0], p, k),
+        power_W=lambda x, u, p, d, t: electrical_power_W(x, p),
+        n_state=2, n_control=1, n_parameter=len(TILT_PARAMETERS),
+        phase=lambda x, p: x[1], control_lower=(float(windage_bounds[0]),),
+        control_upper=(float(windage_bounds[1]),), time_invariant=True,
+        state_names=TILT_STATE_NAMES, state_scale=TILT_STATE_SCALE)
+
+
+def tilt_parameters(terms: dict, wind_at_sail_m_s, neutral_tilt_rad, rho, k: dm.ModelConstants):
+    """The parameter vector (list) of one bin from the station terms of the design NLP
+    (``terms``: inertia, K_phi, c_phi, friction moment, arm, area, aspect ratio, β_M)."""
+    return [terms["inertia"], terms["K_phi"], terms["c_phi"], terms["friction_moment"],
+            terms["arm"], terms["area"], terms["aspect_ratio"], terms["beta_m"], rho,
+            wind_at_sail_m_s, neutral_tilt_rad, k.generator_efficiency]
+
+
+# --- layout of the NLP variables of one bin -------------------------------------------------
+
+
+def bin_layout(n_intervals: int, degree: int) -> list[tuple[str, str, float]]:
+    """(name, unit, scale) of one bin's variables: period, preload, node states (node-major:
+    φ then φ̇ of node 0, ...), windage per interval."""
+    rows = [("period_s", "s", 1.0), ("preload_m", "m", 0.05)]
+    for i in range(n_intervals * (degree + 1)):
+        rows += [(f"n{i}_{name}", unit, sc) for name, unit, sc in
+                 zip(TILT_STATE_NAMES, ("rad", "rad/s"), TILT_STATE_SCALE, strict=True)]
+    rows += [(f"k{i}_windage", "-", 1.0) for i in range(n_intervals)]
+    return rows
+
+
+def node_times_s(period_s, n_intervals: int, degree: int, scheme: str = "radau"):
+    """Times (s) of the node columns: (k + τ_r)/N · T, τ_0 = 0."""
+    tau = np.concatenate([[0.0], np.asarray(ca.collocation_points(degree, scheme))])
+    k = np.repeat(np.arange(n_intervals), degree + 1)
+    return period_s * (k + np.tile(tau, n_intervals)) / n_intervals
+
+
+def periodic_bins(spec, terms: dict, xb: list, rho, rows, k: dm.ModelConstants):
+    """Rows and outputs of every bin's periodic orbit. ``xb[j]`` the bin's variables (layout of
+    :func:`bin_layout`); ``terms`` the station terms (also G, g_norm, kk, c, F_qs, F_des, the
+    wind at the sail per bin). Returns (power list, outputs dict of per-bin lists)."""
+    N, K = spec.n_intervals, spec.degree
+    dyn = tilt_cycle_dynamics(k)
+    fn = dyn.functions()
+    tau = np.asarray(ca.collocation_points(K, "radau"))
+    n_nodes = N * (K + 1)
+    G, g_norm, kk, c = terms["G"], terms["g_norm"], terms["kk"], terms["c"]
+    headroom = terms["F_des"] - terms["F_qs"]
+    cd_limit = dm.ring_wing_coefficients(spec.tilt_limit_rad, terms["aspect_ratio"],
+                                         terms["beta_m"], k)[1]
+    powers, outs = [], {key: [] for key in ("power_W", "drag_bound_W", "drag_coefficient_max",
+                                            "orbit_period_s", "neutral_tilt_rad")}
+    for j, v in enumerate(spec.bin_speeds_m_s):
+        w = xb[j]
+        T, s = w[0], w[1]
+        Z = ca.reshape(w[2:2 + 2 * n_nodes], 2, n_nodes)
+        U = ca.reshape(w[2 + 2 * n_nodes:], 1, N)
+        v_sail = terms["wind_at_sail"][j]
+        neutral = -s / g_norm
+        q = ca.vertcat(*tilt_parameters(terms, v_sail, neutral, rho, k))
+        colloc, continuity, mean_power = collocation_residuals(
+            fn, T, Z, U, q, ca.SX(0, 1), tau, TILT_STATE_SCALE)
+        tag = f"bin {v:g} m/s"
+        rows.add(f"{tag}: collocation", ca.vec(colloc), 0.0, 0.0, "-", 1.0)
+        rows.add(f"{tag}: continuity and periodicity", ca.vec(continuity), 0.0, 0.0, "-", 1.0)
+        rows.add(f"{tag}: phase, tilt rate zero at cycle start", Z[1, 0], 0.0, 0.0, "rad/s",
+                 0.1)
+        phi, rate = Z[0, :].T, Z[1, :].T
+        rel = phi - neutral
+        force = G * (kk * rel + c * rate)
+        # node values tightened by the margin: the orbit peaks between the nodes
+        widen = 1.0 / (1.0 - spec.node_margin)
+        rows.add(f"{tag}: tilt within breakdown angle",
+                 widen * ca.vertcat(phi, -phi) - terms["beta_m"], -ca.inf, 0.0, "rad", 0.01,
+                 per_node=2)
+        rows.add(f"{tag}: spring deflection within stroke",
+                 widen * ca.vertcat(G * rel, -G * rel), -ca.inf, "spring_stroke_m", "m", 0.1,
+                 per_node=2)
+        rows.add(f"{tag}: leg force (static + swing) within design force",
+                 widen * ca.vertcat(force, -force) - headroom, -ca.inf, 0.0, "N", 1e4,
+                 per_node=2)
+        step = U[0, [(i + 1) % N for i in range(N)]] - U  # periodic: U_N = U_0
+        rows.add(f"{tag}: windage change within actuator rate",
+                 ca.vertcat(step.T, -step.T) - terms["windage_rate"] * T / N, -ca.inf, 0.0,
+                 "-", 0.1, per_node=2)
+        bound = drag_device_power_coefficient_max(cd_limit) * 0.5 * rho * terms["area"] \
+            * v_sail**3
+        rows.add(f"{tag}: cycle power within drag-device bound", mean_power - bound, -ca.inf,
+                 0.0, "W", 10.0)
+        powers.append(mean_power)
+        for key, val in (("power_W", mean_power), ("drag_bound_W", bound),
+                         ("drag_coefficient_max", cd_limit), ("orbit_period_s", T),
+                         ("neutral_tilt_rad", neutral)):
+            outs[key].append(val)
+    return powers, outs
+
+
+def bin_block_from_cycle(period_s: float, amplitude_rad: float, windage: float,
+                         preload_m: float, windage_bounds,
+                         n_intervals: int, degree: int):
+    """A start for one bin from a quasi-static cycle (period T, amplitude β, windage u,
+    preload s): φ = −β cos(2πt/T) about 0, φ̇ its derivative, the windage swinging
+    sinusoidally from u_min to u in phase with φ̇ (within the actuator rate where the
+    quasi-static row "period long enough to open and vent" holds)."""
+    u_lo, u_hi = (float(b) for b in windage_bounds)
+    om = 2.0 * math.pi / period_s
+    t = node_times_s(period_s, n_intervals, degree)
+    Z = np.column_stack([-amplitude_rad * np.cos(om * t), amplitude_rad * om * np.sin(om * t)])
+    mid = period_s * (np.arange(n_intervals) + 0.5) / n_intervals
+    top = float(np.clip(windage, u_lo, u_hi))
+    U = u_lo + (top - u_lo) * 0.5 * (1.0 + np.sin(om * mid))
+    return np.concatenate([[period_s, preload_m], Z.ravel(), U])
+
+
+def initial_bin_block(terms_num: dict, v_sail: float, tilt_cap_rad: float, T_bounds,
+                      windage_bounds, n_intervals: int, degree: int, k: dm.ModelConstants):
+    """A start for one bin from the design start's numeric terms: T = 2π√(I/K_φ) (clipped to
+    the bounds), φ = φ_c − A cos(2πt/T) with A = ½ of the admissible tilt, the neutral tilt
+    centring the mean moment at half windage, windage open on the forward stroke (φ̇ > 0)."""
+    inertia, stiff = float(terms_num["inertia"]), float(terms_num["K_phi"])
+    T = float(np.clip(2.0 * math.pi * math.sqrt(inertia / stiff), *T_bounds))
+    u_lo, u_hi = (float(b) for b in windage_bounds)
+    q0 = tilt_parameters(terms_num, v_sail, 0.0, terms_num["rho"], k)
+    mean = float(aero_moment_Nm(0.0, 0.0, 0.5 * (u_lo + u_hi), q0, k))
+    neutral = -mean / stiff
+    amp = 0.5 * tilt_cap_rad
+    t = node_times_s(T, n_intervals, degree)
+    om = 2.0 * math.pi / T
+    Z = np.column_stack([-amp * np.cos(om * t), amp * om * np.sin(om * t)])
+    mid = T * (np.arange(n_intervals) + 0.5) / n_intervals
+    U = np.where(np.sin(om * mid) > 0, u_hi, u_lo)
+    s = -neutral * float(terms_num["g_norm"])
+    return np.concatenate([[T, s], Z.ravel(), U])

@@ -1,0 +1,70 @@
+"""What a ``periodic`` design result stores of its orbits, and the constraint rows folded per
+family (a periodic NLP has thousands of node rows; the result keeps each family's worst)."""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+
+from ..problems import design_nlp as dn
+from ..problems import design_periodic as dp
+
+_NODE = re.compile(r"(, node \d+| \[\d+\])")
+
+
+def orbits(sol: dn.DesignSolution, spec: dn.DesignSpec) -> list[dict]:
+    """Per bin: period (s), preload (m), neutral tilt (rad), node times (s) and states (tilt rad,
+    rate rad/s), windage per interval (-), cycle-mean electrical power (W) as the NLP found them
+    (enough for ``sailopt check`` to re-simulate each orbit)."""
+    N, K = spec.n_intervals, spec.degree
+    out = []
+    for j, sl in enumerate(dn.bin_slices(spec)):
+        w = sol.x[sl]
+        T = float(w[0])
+        Z = w[2:2 + 2 * N * (K + 1)].reshape(-1, 2)
+        out.append({"wind_speed_m_s": float(spec.bin_speeds_m_s[j]), "period_s": T,
+                    "preload_m": float(w[1]),
+                    "neutral_tilt_rad": float(sol.outputs["neutral_tilt_rad"][j]),
+                    "node_time_s": dp.node_times_s(T, N, K).tolist(),
+                    "tilt_rad": Z[:, 0].tolist(), "tilt_rate_rad_s": Z[:, 1].tolist(),
+                    "windage": w[2 + 2 * N * (K + 1):].tolist(),
+                    "mean_power_W": float(sol.outputs["power_W"][j])})
+    return out
+
+
+def orbit_table(orbit_list: list[dict], qs_power_W, drag_bound_W, wind_at_sail_m_s):
+    """(header, rows) of the per-bin summary of the periodic model next to the quasi-static."""
+    header = ["wind_speed_m_s", "wind_at_sail_m_s", "period_s", "tilt_min_deg", "tilt_max_deg",
+              "neutral_tilt_deg", "windage_min", "windage_max", "power_W",
+              "power_quasi_static_W", "drag_bound_W"]
+    rows = []
+    for j, o in enumerate(orbit_list):
+        tilt = np.degrees(o["tilt_rad"])
+        rows.append([o["wind_speed_m_s"], float(wind_at_sail_m_s[j]), o["period_s"],
+                     float(tilt.min()), float(tilt.max()), math.degrees(o["neutral_tilt_rad"]),
+                     min(o["windage"]), max(o["windage"]), o["mean_power_W"],
+                     float(qs_power_W[j]), float(drag_bound_W[j])])
+    return header, rows
+
+
+def folded_rows(rows, row_scale) -> list[tuple[str, float, float, float, str, float]]:
+    """(name, value, lower, upper, unit, scale) with the rows of one family (names that differ
+    only by ", node i" or " [i]") folded into their worst member: the largest violation or,
+    where all hold, the smallest margin (equalities: the largest |residual|)."""
+    groups: dict[str, list] = {}
+    for (name, v, lo, hi, unit), sc in zip(rows, row_scale, strict=True):
+        groups.setdefault(_NODE.sub("", name), []).append((v, lo, hi, unit, float(sc)))
+    out = []
+    for name, members in groups.items():
+        def badness(m):
+            v, lo, hi, _u, sc = m
+            if lo == hi:
+                return abs(v - lo) / sc
+            return max(lo - v if math.isfinite(lo) else -math.inf,
+                       v - hi if math.isfinite(hi) else -math.inf) / sc
+        v, lo, hi, unit, sc = max(members, key=badness)
+        label = name if len(members) == 1 else f"{name} (worst of {len(members)})"
+        out.append((label, v, lo, hi, unit, sc))
+    return out

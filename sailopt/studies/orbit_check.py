@@ -1,0 +1,129 @@
+"""The certificate's checks of a ``periodic`` design's orbits, without the NLP's graph.
+
+The tilt model's coefficients are rebuilt from the recorded design: the tilt leg rates g from
+:mod:`sailopt.physics.platform`'s numeric Jacobian at home (on the NLP's wind directions for the
+averaged coefficients, on a 4× denser grid for the largest |g_i|), the masses from
+:func:`design_model.mass_properties`. Each orbit is re-simulated from its recorded x(0) over its
+recorded period with SciPy's adaptive DOP853 (rtol 1e-10), interval by interval with the
+recorded windage, the electrical energy integrated as a third state. Checked: the orbit closes,
+tilt within β and β_M, spring deflection and leg force within their limits on the dense samples,
+cycle power equal to the NLP's within :data:`POWER_REL_TOL`, and the Floquet multipliers of the
+monodromy matrix (central differences of the flow map) inside the unit circle: the windage
+schedule is a function of time, so the cycle is a forced one and every multiplier must be.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from ..physics import platform as pf
+from ..physics import sail as sailmod
+from ..problems import design_model as dm
+from ..problems import design_periodic as dp
+
+CLOSURE_TOL = 1e-3
+"""Largest |x(T) − x(0)| of a closed orbit in units of the state scales (0.1 rad, 0.3 rad/s)."""
+POWER_REL_TOL = 1e-2
+"""Re-simulated cycle power against the NLP's: relative tolerance (plus 1e-4 W absolute)."""
+FLOQUET_MAX = 1.0 - 1e-6
+
+
+def _g_vectors(geom, pivot_m: float, alphas) -> np.ndarray:
+    J = pf.jacobian(geom, *geom.home_pose)
+    return np.array([dm.tilt_leg_rates(J, pivot_m, a) for a in alphas])
+
+
+def tilt_terms(d: dict, n_sails: int, n_alpha: int, k: dm.ModelConstants) -> dict:
+    """Numeric tilt-model terms of a recorded design (module docstring)."""
+    geom = pf.PlatformGeometry.octahedral(d["upper_side_m"], d["lower_side_m"],
+                                          d["platform_height_m"], k.home_yaw_rad)
+    D, dd, h, Lm = (d[n] for n in ("outer_diameter_m", "inner_diameter_m", "section_height_m",
+                                   "mast_length_m"))
+    m, l_cm, inertia = dm.mass_properties(n_sails, D, dd, h, Lm, k)
+    g = _g_vectors(geom, l_cm, [2 * math.pi * i / n_alpha for i in range(n_alpha)])
+    dense = _g_vectors(geom, l_cm, [2 * math.pi * i / (4 * n_alpha) for i in range(4 * n_alpha)])
+    sum_g2 = float(np.mean(np.sum(g**2, axis=1)))
+    return {"inertia": inertia, "K_phi": d["stiffness_N_m"] * sum_g2,
+            "c_phi": d["damping_N_s_m"] * sum_g2,
+            "friction_moment": k.friction_N * float(np.mean(np.sum(np.abs(g), axis=1))),
+            "arm": Lm - l_cm, "area": n_sails * sailmod.planform_area_m2(D, dd),
+            "aspect_ratio": sailmod.aspect_ratio(D, dd),
+            "beta_m": dm.breakdown_angle_rad(D, dd, h, k.crest_position),
+            "g_norm": math.sqrt(sum_g2), "g_max_dense": float(np.max(np.abs(dense))),
+            "height_m": d["platform_height_m"] + Lm}
+
+
+def _flow(q, windage, t_knots, x0, k, dense=False):
+    """Integrate x = [φ, φ̇, E] over the knots with the windage held per interval."""
+    x = np.concatenate([np.asarray(x0, dtype=float), [0.0]])
+    samples = [x.copy()]
+
+    def rhs(_t, y, u):
+        dx = dp.tilt_rhs(y[:2], u, q, k)
+        return [dx[0], dx[1], float(dp.electrical_power_W(y, q))]
+
+    for i, u in enumerate(windage):
+        sol = solve_ivp(rhs, (t_knots[i], t_knots[i + 1]), x, method="DOP853", rtol=1e-10,
+                        atol=1e-12, args=(float(u),), dense_output=dense)
+        if not sol.success:
+            raise RuntimeError(f"re-simulation failed on interval {i}: {sol.message}")
+        if dense:
+            samples += list(sol.sol(np.linspace(t_knots[i], t_knots[i + 1], 9)[1:]).T)
+        x = sol.y[:, -1]
+    return x, np.array(samples)
+
+
+def check_orbit(orbit: dict, terms: dict, limits: dict, k: dm.ModelConstants,
+                rho: float, tilt_limit_rad: float) -> list[tuple[str, float, float, str, bool]]:
+    """(name, value, limit, unit, ok) rows of one recorded orbit."""
+    v = orbit["wind_speed_m_s"]
+    T = float(orbit["period_s"])
+    windage = np.asarray(orbit["windage"], dtype=float)
+    knots = T * np.arange(windage.size + 1) / windage.size
+    neutral = -float(orbit["preload_m"]) / terms["g_norm"]
+    v_sail = float(dm.wind_at_height_m_s(v, terms["height_m"], k))
+    q = dp.tilt_parameters(terms, v_sail, neutral, rho, k)
+    x0 = np.array([orbit["tilt_rad"][0], orbit["tilt_rate_rad_s"][0]])
+    end, samples = _flow(q, windage, knots, x0, k, dense=True)
+    scale = np.asarray(dp.TILT_STATE_SCALE)
+    closure = float(np.max(np.abs(end[:2] - x0) / scale))
+    power = end[2] / T
+    rel = samples[:, 0] - neutral
+    G = terms["g_max_dense"]
+    deflection = G * float(np.max(np.abs(rel)))
+    force = G * float(np.max(np.abs(limits["stiffness_N_m"] * rel
+                                    + limits["damping_N_s_m"] * samples[:, 1])))
+    force += limits["leg_force_static_N"]
+    M = np.zeros((2, 2))
+    for i in range(2):
+        h = 1e-6 * scale[i]
+        plus, minus = x0.copy(), x0.copy()
+        plus[i] += h
+        minus[i] -= h
+        M[:, i] = (_flow(q, windage, knots, plus, k)[0][:2]
+                   - _flow(q, windage, knots, minus, k)[0][:2]) / (2 * h)
+    mu = float(np.max(np.abs(np.linalg.eigvals(M))))
+    tag = f"orbit {v:g} m/s"
+    tilt = float(np.max(np.abs(samples[:, 0])))
+    recorded = float(orbit["mean_power_W"])
+    power_err = abs(power - recorded)
+    return [
+        (f"{tag}: closes after one period (re-simulated, DOP853)", closure, CLOSURE_TOL,
+         "state scales", closure <= CLOSURE_TOL),
+        (f"{tag}: tilt within the tilt limit", tilt, tilt_limit_rad, "rad",
+         tilt <= tilt_limit_rad * (1 + 1e-6)),
+        (f"{tag}: tilt within the breakdown angle", tilt, terms["beta_m"], "rad",
+         tilt <= terms["beta_m"] * (1 + 1e-6) + 1e-6),
+        (f"{tag}: spring deflection within stroke", deflection, limits["spring_stroke_m"], "m",
+         deflection <= limits["spring_stroke_m"] * (1 + 1e-6)),
+        (f"{tag}: leg force (static + swing) within design force", force,
+         limits["leg_force_design_N"], "N", force <= limits["leg_force_design_N"] * (1 + 1e-6)),
+        (f"{tag}: cycle power matches the NLP ({recorded:.4g} W)", power_err,
+         POWER_REL_TOL * abs(recorded) + 1e-4, "W",
+         power_err <= POWER_REL_TOL * abs(recorded) + 1e-4),
+        (f"{tag}: largest Floquet multiplier |μ| (stable cycle)", mu, FLOQUET_MAX, "-",
+         mu < FLOQUET_MAX),
+    ]

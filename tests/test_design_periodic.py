@@ -1,0 +1,172 @@
+"""The periodic power model of the design NLP: the tilt model against the quasi-static moment
+and the platform's symmetry, CasADi derivatives against finite differences, the energy balance of
+an optimised orbit, and the certificate's re-simulation (closing, power, Floquet) passing on a
+genuine result and failing on a tampered one."""
+
+import json
+import math
+
+import casadi as ca
+import numpy as np
+import pytest
+import yaml
+
+from sailopt.cli import main
+from sailopt.physics import platform as pf
+from sailopt.problems import design_model as dm
+from sailopt.problems import design_periodic as dp
+from sailopt.studies import orbit_check
+
+K = dm.ModelConstants()
+# I, K_φ, c_φ, F_φ, r_a, A, AR, β_M, ρ, v, φ_n, η
+Q = [3000.0, 2.0e4, 300.0, 50.0, 3.0, 40.0, 5.0, math.radians(8), 1.225, 7.0, -0.02, 0.9]
+
+
+def test_aero_moment_at_rest_equals_quasi_static_stroke_moment():
+    """With φ̇ = 0 the apparent wind is the site wind, so the planar moment must equal the
+    quasi-static model's r_a q A (C_D cos φ − C_L sin φ) at incidence φ."""
+    q_pa = 0.5 * Q[8] * Q[9] ** 2
+    for phi in (-0.15, -0.03, 0.0, 0.05, 0.14):
+        for u in (0.1, 0.6, 1.0):
+            expect = dm.stroke_moment_Nm(phi, q_pa, u * Q[5], Q[4], Q[6], Q[7], K)
+            got = dp.aero_moment_Nm(phi, 0.0, u, Q, K)
+            assert got == pytest.approx(expect, rel=1e-6, abs=1e-9)
+
+
+def test_downwind_motion_reduces_the_drag_moment():
+    """A sail moving downwind meets a slower apparent wind (the drag-device principle), one
+    moving upwind a faster one: at φ = 0 the moment falls with φ̇ and is zero at r_a φ̇ = v."""
+    m = [dp.aero_moment_Nm(0.0, w, 1.0, Q, K) for w in (-0.5, 0.0, 0.5, Q[9] / Q[4])]
+    assert m[0] > m[1] > m[2] > 0
+    assert abs(m[3]) < 1e-6 * m[1]
+
+
+def test_tilt_stiffness_is_isotropic_on_the_octahedral_platform():
+    """Three-fold symmetry makes the 2×2 tilt stiffness tensor isotropic: Σ g_i² (the tilt
+    stiffness per unit leg stiffness) must not depend on the wind direction."""
+    geom = pf.PlatformGeometry.octahedral(1.1, 2.3, 1.2)
+    J = pf.jacobian(geom, *geom.home_pose)
+    sums = [float(np.sum(dm.tilt_leg_rates(J, 7.5, a) ** 2))
+            for a in np.linspace(0, 2 * math.pi, 37)]
+    assert np.ptp(sums) < 1e-12 * np.mean(sums)
+
+
+def test_linear_spring_and_damper_terms():
+    """Without wind (A = 0) and friction the model is the linear oscillator
+    I φ̈ = −K_φ (φ − φ_n) − c_φ φ̇."""
+    q = list(Q)
+    q[5], q[3] = 0.0, 0.0
+    for x in ([0.05, 0.0], [-0.02, 0.3], [0.1, -0.2]):
+        acc = dp.tilt_rhs(np.array(x), 0.5, q, K)[1]
+        assert acc == pytest.approx((-q[1] * (x[0] - q[10]) - q[2] * x[1]) / q[0], rel=1e-12)
+
+
+def test_casadi_jacobian_matches_finite_differences():
+    """AD of the SX rhs against central differences of the numpy rhs (same function)."""
+    x, u = ca.SX.sym("x", 2), ca.SX.sym("u")
+    p = ca.SX.sym("p", len(dp.TILT_PARAMETERS))
+    f = ca.Function("f", [x, u, p], [dp.tilt_rhs(x, u, p, K)])
+    jac = ca.Function("j", [x, u, p], [ca.jacobian(dp.tilt_rhs(x, u, p, K), x)])
+    x0, u0 = np.array([0.04, 0.2]), 0.7
+    np.testing.assert_allclose(np.asarray(f(x0, u0, Q)).ravel(), dp.tilt_rhs(x0, u0, Q, K),
+                               rtol=1e-12)
+    fd = np.column_stack([(dp.tilt_rhs(x0 + h, u0, Q, K) - dp.tilt_rhs(x0 - h, u0, Q, K))
+                          / (2e-7) for h in (np.array([1e-7, 0]), np.array([0, 1e-7]))])
+    np.testing.assert_allclose(np.asarray(jac(x0, u0, Q)), fd, rtol=1e-6, atol=1e-6)
+
+
+SMALL_STUDY = {
+    "name": "periodic_small", "kind": "design", "power_model": "periodic",
+    "n_sails": [2], "n_wind_directions": 6,
+    "periodic": {"n_intervals": 16, "degree": 3, "period_min_s": 1.0, "period_max_s": 12.0},
+    "bins": {"first_m_s": 6.0, "last_m_s": 10.0, "width_m_s": 2.0},
+    "site": {"wind": {"distribution": "rayleigh", "mean_m_s": 6.0}},
+    "limits": {"cost_budget": 5000.0, "sampling_margin_m": 0.02},
+}
+
+
+@pytest.fixture(scope="module")
+def periodic_result(tmp_path_factory):
+    base = tmp_path_factory.mktemp("periodic")
+    path = base / "study.yaml"
+    path.write_text(yaml.safe_dump(SMALL_STUDY))
+    assert main(["run", str(path), "--out", str(base / "out"), "--quiet"]) == 0
+    return base / "out"
+
+
+def test_periodic_design_orbits_carry_power(periodic_result):
+    """The optimum swings in every bin, each orbit's power is below the drag-device bound, and
+    the quasi-static model's power curve is stored next to it."""
+    r = json.loads((periodic_result / "result.json").read_text())
+    assert r["status"] == "feasible" and r["kpis"]["power_model"] == "periodic"
+    assert len(r["orbits"]) == 3 and len(r["quasi_static"]["power_per_bin_W"]) == 3
+    for o in r["orbits"]:
+        assert o["mean_power_W"] > 0.1
+        assert np.ptp(o["tilt_rad"]) > math.radians(1)
+    assert r["audit"]["verdict"] == "pass"
+    for o, bound in zip(r["orbits"], [row for row in r["audit"]["lines"]], strict=True):
+        assert not bound["flags"], o["wind_speed_m_s"]
+
+
+def test_orbit_energy_balance(periodic_result):
+    """Over a closed orbit the aerodynamic work equals the PTO plus friction work (the springs
+    and the inertia return what they store): ∮ M_a φ̇ dt = ∮ (c_φ φ̇² + F_φ φ̇ tanh) dt."""
+    from scipy.integrate import solve_ivp
+
+    r = json.loads((periodic_result / "result.json").read_text())
+    d = {k: v["value"] for k, v in r["design"].items() if isinstance(v, dict)}
+    terms = orbit_check.tilt_terms(d, 2, 6, K)
+    o = r["orbits"][1]
+    v_sail = float(dm.wind_at_height_m_s(o["wind_speed_m_s"], terms["height_m"], K))
+    q = dp.tilt_parameters(terms, v_sail, o["neutral_tilt_rad"], 1.225, K)
+    T, U = o["period_s"], o["windage"]
+    x = [o["tilt_rad"][0], o["tilt_rate_rad_s"][0], 0.0, 0.0]
+
+    def rhs(_t, y, u):
+        dx = dp.tilt_rhs(y[:2], u, q, K)
+        aero = dp.aero_moment_Nm(y[0], y[1], u, q, K) * y[1]
+        loss = q[2] * y[1] ** 2 + q[3] * y[1] * math.tanh(y[1] / dp.FRICTION_RATE_RAD_S)
+        return [dx[0], dx[1], aero, loss]
+    for i, u in enumerate(U):
+        s = solve_ivp(rhs, (T * i / len(U), T * (i + 1) / len(U)), x, method="DOP853",
+                      rtol=1e-11, atol=1e-13, args=(u,))
+        x = s.y[:, -1]
+    assert x[2] > 0
+    stored_change = (0.5 * q[0] * (x[1] ** 2 - o["tilt_rate_rad_s"][0] ** 2)
+                     + 0.5 * q[1] * ((x[0] - q[10]) ** 2 - (o["tilt_rad"][0] - q[10]) ** 2))
+    assert x[2] - x[3] == pytest.approx(stored_change, abs=1e-6 * x[2])
+    assert abs(x[2] - x[3]) < 1e-3 * x[2]
+
+
+def test_certificate_passes_on_the_genuine_result(periodic_result, capsys):
+    assert main(["check", str(periodic_result)]) == 0
+    out = capsys.readouterr().out
+    assert "closes after one period" in out and "Floquet" in out
+
+
+def _tampered(periodic_result, tmp_path, edit):
+    import shutil
+
+    dst = tmp_path / "tampered"
+    shutil.copytree(periodic_result, dst)
+    r = json.loads((dst / "result.json").read_text())
+    edit(r)
+    (dst / "result.json").write_text(json.dumps(r))
+    return dst
+
+
+def test_certificate_fails_on_an_orbit_that_does_not_close(periodic_result, tmp_path, capsys):
+    """A 5 % longer period leaves the re-simulated state away from x(0)."""
+    def edit(r):
+        r["orbits"][1]["period_s"] *= 1.05
+    assert main(["check", str(_tampered(periodic_result, tmp_path, edit))]) == 1
+    out = capsys.readouterr().out
+    assert "FAIL" in out and "closes after one period" in out
+
+
+def test_certificate_fails_on_a_wrong_orbit_power(periodic_result, tmp_path, capsys):
+    """A recorded power 20 % above what the orbit delivers is caught by the re-simulation."""
+    def edit(r):
+        r["orbits"][0]["mean_power_W"] *= 1.2
+    assert main(["check", str(_tampered(periodic_result, tmp_path, edit))]) == 1
+    assert "cycle power matches the NLP" in capsys.readouterr().out
