@@ -56,13 +56,23 @@ def _shipped(name: str):
 
 @benchmark("design_ipopt_vs_slsqp")
 def _bench_design(quick: bool) -> dict:
-    from .problems.design_nlp import bench_design
+    from .problems.design_bench import bench_design
     from .studies.design import problem_inputs
 
     specs, params, limits, bounds, start = problem_inputs(_shipped("seed_1kw_design"))
     spec = max(specs, key=lambda s: s.n_sails)
     return bench_design(spec, params, limits, bounds, start,
                         bin_counts=(5, 10) if quick else (5, 10, 20, 40))
+
+
+@benchmark("periodic_design_ipopt_vs_slsqp")
+def _bench_periodic_design(quick: bool) -> dict:
+    from .problems.design_bench import bench_periodic_design
+    from .studies.design import problem_inputs
+
+    specs, params, limits, bounds, start = problem_inputs(_shipped("seed_1kw_design_periodic"))
+    return bench_periodic_design(specs[0], params, limits, bounds, start,
+                                 time_factor=5.0 if quick else 20.0)
 
 
 @benchmark("pareto_warm_vs_cold")

@@ -24,7 +24,9 @@ BOUNDS = {"outer_diameter_m": (2, 8), "inner_diameter_m": (0.3, 2.5),
           "leg_force_design_N": (0, 2e5), "leg_force_static_N": (0, 1e6),
           "leg_rate_max_m_rad": (0, 20), "amplitude_rad": (0, math.radians(10)),
           "windage": (0.1, 1.0), "preload_m": (0, 0.3)}
-LIMITS = {"leg_length_min_m": 0.5, "leg_length_max_m": 3.0, "spring_stroke_m": 0.3,
+LIMITS = {"leg_length_min_m": 0.5, "leg_length_max_m": 3.0, "cylinder_dead_length_m": 0.2,
+          "leg_sampling_margin_m": 0.0,
+          "spring_stroke_m": 0.3,
           "condition_number_max": 100, "cost_budget": 5000, "aep_min_J": 0,
           "mass_max_kg": 1000}
 START = {"outer_diameter_m": 5, "inner_diameter_m": 1.26, "section_height_m": 0.7,
@@ -150,7 +152,9 @@ def test_optimal_damping_matches_closed_form():
                  stiffness_N_m=3000.0)
     bounds = dict(BOUNDS) | {n: (fixed[n], fixed[n]) for n in dn.DESIGN_NAMES[:8]}
     bounds |= {"leg_force_design_N": (0, 1e7), "amplitude_rad": (0.0, 0.03)}
-    limits = LIMITS | {"spring_stroke_m": 10.0, "cost_budget": 1e9}
+    # the fixed platform is not a buildable cylinder set: that row is switched off here
+    limits = LIMITS | {"spring_stroke_m": 10.0, "cost_budget": 1e9,
+                       "cylinder_dead_length_m": -100.0}
     sol = dn.solve_design(spec, PARAMS, limits, bounds, fixed)
     assert sol.ok
     m, l_cm, inertia = dm.mass_properties(1, 6.0, 1.5, 0.8, fixed["mast_length_m"], k)
@@ -268,7 +272,7 @@ def test_slow_actuator_lengthens_the_period():
     nlp = dn.design_nlp(SMALL)
     k0 = START["stiffness_N_m"]
     x = np.zeros(len(nlp.x_names))
-    x[:len(dn.DESIGN_NAMES)] = [START[n] for n in dn.DESIGN_NAMES]
+    x[:len(dn.DESIGN_NAMES)] = [START.get(n, 1.0) for n in dn.DESIGN_NAMES]
     t0 = nlp.evaluate(x, params)[1]["period_s"]
     need = 1.25 * math.pi * (1.0 - K.vented_windage) / 0.5
     x0 = dn.initial_guess(nlp, START, params, BOUNDS)

@@ -170,3 +170,46 @@ def test_certificate_fails_on_a_wrong_orbit_power(periodic_result, tmp_path, cap
         r["orbits"][0]["mean_power_W"] *= 1.2
     assert main(["check", str(_tampered(periodic_result, tmp_path, edit))]) == 1
     assert "cycle power matches the NLP" in capsys.readouterr().out
+
+
+def test_certificate_fails_on_a_leg_force_above_its_design_force(periodic_result, tmp_path,
+                                                                 capsys):
+    """A design force lowered to the static envelope leaves nothing for the orbit's springs and
+    dampers: caught on the dense re-simulated samples."""
+    def edit(r):
+        d = r["design"]
+        d["leg_force_design_N"]["value"] = d["leg_force_static_N"]["value"]
+    assert main(["check", str(_tampered(periodic_result, tmp_path, edit))]) == 1
+    out = capsys.readouterr().out
+    assert any(line.startswith("  FAIL orbit") and "leg force" in line
+               for line in out.splitlines())
+
+
+def test_slsqp_time_limit_is_reported_not_hidden():
+    """The benchmark's SLSQP stopped by its time limit says so and returns the point reached."""
+    from sailopt.problems import design_bench as db
+    from sailopt.problems import design_nlp as dn
+
+    spec = dn.DesignSpec(n_sails=1, bin_speeds_m_s=(4.0, 8.0), tilt_limit_rad=math.radians(10),
+                         n_alpha=3)
+    bounds = {"outer_diameter_m": (2, 8), "inner_diameter_m": (0.3, 2.5),
+              "section_height_m": (0.3, 1.0), "mast_length_m": (4, 12),
+              "upper_side_m": (0.6, 2), "lower_side_m": (1.0, 3.0),
+              "platform_height_m": (0.5, 2), "stiffness_N_m": (1e3, 1e6),
+              "damping_N_s_m": (1, 1e5), "leg_force_design_N": (0, 2e5),
+              "leg_force_static_N": (0, 1e6), "leg_rate_max_m_rad": (0, 20),
+              "amplitude_rad": (0, math.radians(10)), "windage": (0.1, 1.0),
+              "preload_m": (0, 0.3)}
+    limits = {"leg_length_min_m": 0.5, "leg_length_max_m": 3.0, "cylinder_dead_length_m": 0.2,
+              "leg_sampling_margin_m": 0.0,
+              "spring_stroke_m": 0.3,
+              "condition_number_max": 100, "cost_budget": 5000, "aep_min_J": 0,
+              "mass_max_kg": 1000}
+    params = [1.225, 3.5, 0.0, 42.0, 1.35, 0.5]
+    nlp = dn.design_nlp(spec)
+    x0 = dn.initial_guess(nlp, {}, params, bounds)
+    out = db.slsqp(nlp, params, limits, bounds, x0, time_limit_s=1e-9)
+    assert out["stopped_at_time_limit"] and not out["success"]
+    assert out["iterations"] == 0
+    assert out["objective"] == pytest.approx(nlp.evaluate(np.clip(x0, *nlp.x_bounds(bounds)),
+                                                          params)[1]["aep_J"], rel=1e-12)

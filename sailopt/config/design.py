@@ -61,14 +61,18 @@ class DesignStart(Strict):
 
 
 class DesignLimits(Strict):
-    """Limits: leg stroke window (m), leg force rating (N), spring stroke (m), condition number,
-    cost budget (cost units), minimum AEP (J), moving mass (kg), tilt limit β (deg), the IEC
-    61400-2 load safety factor on the survival load and the folded-sail fraction of area;
+    """Limits: leg length window (m), the cylinder's dead length (m), leg force rating (N),
+    spring stroke (m), condition number, cost budget (cost units), minimum AEP (J), moving mass
+    (kg), tilt limit β (deg), the IEC 61400-2 load safety factor on the survival load, the
+    windage actuator's rate (1/s);
     ``sampling_margin_m`` (m) tightens the leg-length window inside the NLP, which samples only
     ``n_wind_directions`` directions, so the limits also hold between the samples."""
 
     leg_length_min_m: Length = 0.5
     leg_length_max_m: Length = 3.0
+    cylinder_dead_length_m: Length = 0.2
+    """Closed length of a leg cylinder that gives no stroke (end fittings, seals, generator
+    housing): a cylinder retracted to L_c extends to at most 2 L_c − this (m)."""
     leg_force_rating_N: Positive = 2.0e5
     spring_stroke_m: Length = 0.3
     condition_number_max: Annotated[float, Field(gt=1, allow_inf_nan=False)] = 100.0

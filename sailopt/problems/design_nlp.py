@@ -42,11 +42,14 @@ DESIGN_VARIABLES = (
     ("stiffness_N_m", "N/m", 1e5), ("damping_N_s_m", "N·s/m", 1e3),
     ("leg_force_design_N", "N", 1e5), ("leg_force_static_N", "N", 1e4),
     ("leg_rate_max_m_rad", "m/rad", 1.0),
+    ("leg_length_closed_m", "m", 1.0), ("leg_length_open_m", "m", 1.0),
 )
 BIN_VARIABLES = (("amplitude_rad", "rad", 0.1), ("windage", "-", 1.0), ("preload_m", "m", 0.05))
 PARAMETERS = ("air_density_kg_m3", "distribution_1", "distribution_2", "survival_wind_m_s",
               "load_factor", "windage_rate_max_per_s")
-LIMITS = ("leg_length_min_m", "leg_length_max_m", "spring_stroke_m", "condition_number_max",
+LIMITS = ("leg_length_min_m", "leg_length_max_m", "cylinder_dead_length_m",
+          "leg_sampling_margin_m", "spring_stroke_m",
+          "condition_number_max",
           "cost_budget", "aep_min_J", "mass_max_kg")
 OBJECTIVES = ("aep", "cost", "peak_leg_force")
 POWER_MODELS = ("quasi_static", "periodic")
@@ -278,7 +281,8 @@ def _quasi_static_bins(spec: DesignSpec, t: dict, xb: list, rho, rows: _Rows,
 def build_expressions(spec: DesignSpec, x, p):
     """(rows, outputs, objective parts) of the model at physical variables x and parameters p."""
     k = spec.constants
-    D, d, h, Lm, a, b, H, kk, c, F_des, F_qs, G = (x[i] for i in range(len(DESIGN_VARIABLES)))
+    D, d, h, Lm, a, b, H, kk, c, F_des, F_qs, G, L_closed, L_open = (
+        x[i] for i in range(len(DESIGN_VARIABLES)))
     xb = [x[sl] for sl in bin_slices(spec)]
     rho, dist1, dist2, v_surv, gamma, rate = (p[i] for i in range(len(PARAMETERS)))
     n = spec.n_sails
@@ -350,6 +354,10 @@ def build_expressions(spec: DesignSpec, x, p):
         for i in range(6):
             rows.add(f"{tag}: leg {i + 1} length", L[i], "leg_length_min_m",
                      "leg_length_max_m", "m", 1.0)
+            # by the margin inside: the sampled directions miss the peaks between them
+            rows.add(f"{tag}: leg {i + 1} within the cylinder's closed and open lengths",
+                     ca.vertcat(L[i] - L_closed, L_open - L[i]), "leg_sampling_margin_m",
+                     ca.inf, "m", 1.0)
             rows.add(f"{tag}: leg {i + 1} force within static envelope",
                      ca.vertcat(f[i] - F_qs, -f[i] - F_qs), -ca.inf, 0.0, "N", _FORCE_ROW_N)
     q_surv = 0.5 * rho * dm.wind_at_height_m_s(v_surv, z_sail, k) ** 2
@@ -369,6 +377,9 @@ def build_expressions(spec: DesignSpec, x, p):
     cost = (k.cost_per_area_m2 * area + k.cost_per_mass_kg * m
             + k.cost_per_leg_kJ * 6.0 * F_des * stroke / 1000.0)
     kappa = dm.homogenized_condition_proxy(J0, a / math.sqrt(3.0))
+    # a cylinder retracted to L_c gives a stroke of at most L_c − (its end fittings and seals)
+    rows.add("leg stroke within what a cylinder of the closed length gives",
+             2.0 * L_closed - L_open, "cylinder_dead_length_m", ca.inf, "m", 1.0)
     rows.add("section height within radial chord", h - 0.5 * (D - d), -ca.inf, 0.0, "m", 0.1)
     rows.add("condition number proxy at home (Frobenius, >= kappa_2)", kappa, -ca.inf,
              "condition_number_max", "-", 10.0)
@@ -471,7 +482,9 @@ class DesignNLP:
         return lo, hi
 
     def x_bounds(self, bounds: dict[str, tuple[float, float]]) -> tuple[np.ndarray, np.ndarray]:
-        """Physical bounds per variable name; bin variables by their base name for all bins."""
+        """Physical bounds per variable name; bin variables by their base name for all bins (the
+        cylinder's closed and open lengths default to [0, 1000] m: the leg rows bound them)."""
+        bounds = {"leg_length_closed_m": (0.0, 1e3), "leg_length_open_m": (0.0, 1e3)} | bounds
         lo, hi = [], []
         for name in self.x_names:
             base = base_name(name)
@@ -579,8 +592,14 @@ def initial_guess(nlp: DesignNLP, design0: dict, params, bounds) -> np.ndarray:
     spec = nlp.spec
     x = np.zeros(len(nlp.x_names))
     for i, name in enumerate(DESIGN_NAMES):
-        x[i] = float(design0[name]) if name in design0 else float(np.mean(bounds[name]))
+        x[i] = float(design0[name]) if name in design0 else float(np.mean(bounds.get(name,
+                                                                                  (0.0, 0.0))))
     _soften_to_actuator(nlp, x, params, bounds)
+    home = nlp.evaluate(x, params)[1]["home_leg_lengths_m"]
+    for name, value in (("leg_length_closed_m", 0.9 * min(home)),
+                        ("leg_length_open_m", 1.1 * max(home))):
+        if name not in design0:
+            x[DESIGN_NAMES.index(name)] = value
     beta_m = float(dm.breakdown_angle_rad(x[0], x[1], x[2], spec.constants.crest_position))
     slices = bin_slices(spec)
     if not spec.periodic:
@@ -728,69 +747,3 @@ def require_converged(sol: DesignSolution) -> DesignSolution:
         worst = ", ".join(f"{n} ({e:.3g})" for n, e in sol.violations()[:5])
         raise NotConvergedError("design NLP", sol.return_status, worst)
     return sol
-
-
-def bench_design(spec: DesignSpec, params, limits, bounds, design0,
-                 bin_counts=(5, 10, 20, 40)) -> dict:
-    """IPOPT (exact derivatives) against SciPy SLSQP with finite-difference gradients on the same
-    CasADi model functions, from the same start with the same constraints; plus the wall time of
-    the NLP at ``bin_counts`` wind bins and the least-squares growth exponent of time vs bins."""
-    from scipy.optimize import minimize
-
-    nlp = design_nlp(spec)
-    x0 = initial_guess(nlp, design0, params, bounds)
-    ipopt = nlp.solve(params, limits, bounds, x0)
-    f_fn = ca.Function("f", [nlp.nlp["x"], nlp.nlp["p"]], [nlp.nlp["f"]])
-    g_fn = ca.Function("g", [nlp.nlp["x"], nlp.nlp["p"]], [nlp.nlp["g"]])
-    lbx, ubx = nlp.x_bounds(bounds)
-    lbg, ubg = nlp._row_bounds(limits)
-
-    def f(z):
-        return float(f_fn(z, params))
-
-    def g(z):
-        return bk.to_numpy(g_fn(z, params)).ravel()
-
-    cons = []
-    fin_hi, fin_lo = np.isfinite(ubg), np.isfinite(lbg)
-    eq = fin_hi & fin_lo & (ubg == lbg)
-    cons.append({"type": "eq", "fun": lambda z: g(z)[eq] - ubg[eq]})
-    cons.append({"type": "ineq", "fun": lambda z: np.concatenate(
-        [(ubg - g(z))[fin_hi & ~eq], (g(z) - lbg)[fin_lo & ~eq]])})
-    z0 = np.clip(x0, lbx, ubx) / nlp.x_scale
-    t0 = time.perf_counter()
-    res = minimize(f, z0, method="SLSQP", constraints=cons,
-                   bounds=list(zip(lbx / nlp.x_scale, ubx / nlp.x_scale, strict=True)),
-                   options={"maxiter": 500, "ftol": 1e-10})
-    slsqp_wall = time.perf_counter() - t0
-    slsqp_x = res.x * nlp.x_scale
-    slsqp_obj = {"aep": "aep_J", "cost": "cost"}.get(spec.objective)
-    outs = nlp.evaluate(slsqp_x, params)[1]
-    slsqp_value = float(outs[slsqp_obj]) if slsqp_obj else float(slsqp_x[DESIGN_NAMES.index(
-        "leg_force_design_N")])
-    g_end = g(res.x)
-    viol = float(np.max(np.concatenate([[0.0], (g_end - ubg)[fin_hi], (lbg - g_end)[fin_lo]])))
-
-    growth = []
-    for nbins in bin_counts:
-        speeds = tuple(np.linspace(spec.bin_speeds_m_s[0], spec.bin_speeds_m_s[-1], nbins))
-        sub = replace(spec, bin_speeds_m_s=speeds)
-        t_build = time.perf_counter()
-        sub_nlp = design_nlp(sub)
-        build_s = time.perf_counter() - t_build
-        s = sub_nlp.solve(params, limits, bounds, initial_guess(sub_nlp, design0, params, bounds))
-        growth.append({"n_bins": nbins, "build_s": build_s, "wall_time_s": s.wall_time_s,
-                       "iterations": s.iterations, "status": s.return_status})
-    logs = np.log([[r["n_bins"], r["wall_time_s"]] for r in growth])
-    exponent = float(np.polyfit(logs[:, 0], logs[:, 1], 1)[0])
-    return {"ipopt": {"status": ipopt.return_status, "iterations": ipopt.iterations,
-                      "wall_time_s": ipopt.wall_time_s, "objective": ipopt.objective_value},
-            "slsqp": {"success": bool(res.success), "message": str(res.message),
-                      "iterations": int(res.nit), "function_evaluations": int(res.nfev),
-                      "wall_time_s": slsqp_wall, "objective": slsqp_value,
-                      "max_constraint_violation_scaled": viol},
-            "wall_time_ratio_slsqp_over_ipopt": slsqp_wall / max(ipopt.wall_time_s, 1e-12),
-            "objective_difference": slsqp_value - ipopt.objective_value,
-            "objective_unit": {"aep": "J", "cost": "cost units", "peak_leg_force": "N"}[
-                spec.objective],
-            "growth": growth, "growth_exponent": exponent}

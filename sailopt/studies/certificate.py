@@ -151,6 +151,15 @@ def _check_design(result: dict, study, tables: dict) -> list[Check]:
         _limit(f"shortest leg on {n_alpha}×11 poses", lmin, lower=lim.leg_length_min_m, unit="m"),
         _limit(f"longest leg on {n_alpha}×11 poses", lmax, upper=lim.leg_length_max_m, unit="m"),
     ]
+    if "leg_length_closed_m" in d:
+        closed, opened = d["leg_length_closed_m"], d["leg_length_open_m"]
+        checks += [
+            _limit(f"shortest leg on {n_alpha}×11 poses within the cylinder's closed length",
+                   lmin, lower=closed, unit="m"),
+            _limit(f"longest leg on {n_alpha}×11 poses within the cylinder's open length", lmax,
+                   upper=opened, unit="m"),
+            _limit("cylinder stroke: 2 × closed − open length ≥ dead length",
+                   2 * closed - opened, lower=lim.cylinder_dead_length_m, unit="m")]
     h, rows = tables["power_per_bin"]
     col = {name: [float(r[i]) for r in rows] for i, name in enumerate(h)}
     for v, pw, bound in zip(col["wind_speed_m_s"], col["power_W"], col["drag_bound_W"],

@@ -67,12 +67,16 @@ def problem_inputs(study: DesignStudy):
     # (the certificate checks the true limits on a 4× denser grid)
     limits = {"leg_length_min_m": lim.leg_length_min_m + lim.sampling_margin_m,
               "leg_length_max_m": lim.leg_length_max_m - lim.sampling_margin_m,
+              "cylinder_dead_length_m": lim.cylinder_dead_length_m,
+              "leg_sampling_margin_m": lim.sampling_margin_m,
               "spring_stroke_m": lim.spring_stroke_m,
               "condition_number_max": lim.condition_number_max, "cost_budget": lim.cost_budget,
               "aep_min_J": lim.aep_min_J, "mass_max_kg": lim.mass_max_kg}
     bounds = {name: tuple(v) for name, v in study.bounds.model_dump().items()}
     bounds["leg_force_design_N"] = (0.0, lim.leg_force_rating_N)
     bounds["amplitude_rad"] = (0.0, study.tilt_rad)
+    window = (limits["leg_length_min_m"], limits["leg_length_max_m"])
+    bounds["leg_length_closed_m"] = bounds["leg_length_open_m"] = window
     per = study.periodic
     bounds["period_s"] = (per.period_min_s, per.period_max_s)
     tilt_nodes = study.tilt_rad * (1.0 - per.node_margin)

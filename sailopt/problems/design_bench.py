@@ -1,0 +1,130 @@
+"""Benchmarks of the design NLP: IPOPT with exact derivatives against SciPy's SLSQP with
+finite-difference gradients on the same CasADi model functions, from the same start with the
+same constraints; the growth of the quasi-static NLP's time with the number of wind bins."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import replace
+
+import casadi as ca
+import numpy as np
+
+from sailopt import backend as bk
+
+from . import design_nlp as dn
+
+_UNIT = {"aep": "J", "cost": "cost units", "peak_leg_force": "N"}
+
+
+class _TimeUp(Exception):
+    pass
+
+
+def slsqp(nlp: dn.DesignNLP, params, limits, bounds, x0_phys, time_limit_s: float | None = None,
+          max_iterations: int = 500) -> dict:
+    """SLSQP (finite-difference gradients) on the NLP's own scaled f and g from x0; stopped
+    after ``time_limit_s`` (s) if given (reported as such, with the point reached)."""
+    from scipy.optimize import minimize
+
+    f_fn = ca.Function("f", [nlp.nlp["x"], nlp.nlp["p"]], [nlp.nlp["f"]])
+    g_fn = ca.Function("g", [nlp.nlp["x"], nlp.nlp["p"]], [nlp.nlp["g"]])
+    lbx, ubx = nlp.x_bounds(bounds)
+    lbg, ubg = nlp._row_bounds(limits)
+    start = time.perf_counter()
+    last = {"z": np.clip(x0_phys, lbx, ubx) / nlp.x_scale, "iterations": 0}
+
+    def g(z):
+        if time_limit_s is not None and time.perf_counter() - start > time_limit_s:
+            raise _TimeUp
+        return bk.to_numpy(g_fn(z, params)).ravel()
+
+    fin_hi, fin_lo = np.isfinite(ubg), np.isfinite(lbg)
+    eq = fin_hi & fin_lo & (ubg == lbg)
+    cons = [{"type": "eq", "fun": lambda z: g(z)[eq] - ubg[eq]},
+            {"type": "ineq", "fun": lambda z: np.concatenate(
+                [(ubg - g(z))[fin_hi & ~eq], (g(z) - lbg)[fin_lo & ~eq]])}]
+
+    def keep(z):
+        last["z"], last["iterations"] = np.array(z), last["iterations"] + 1
+
+    timed_out, message, success = False, "", False
+    try:
+        res = minimize(lambda z: float(f_fn(z, params)), last["z"], method="SLSQP",
+                       constraints=cons, callback=keep,
+                       bounds=list(zip(lbx / nlp.x_scale, ubx / nlp.x_scale, strict=True)),
+                       options={"maxiter": max_iterations, "ftol": 1e-10})
+        z, message, success = res.x, str(res.message), bool(res.success)
+        iterations = int(res.nit)
+    except _TimeUp:
+        z, timed_out, iterations = last["z"], True, last["iterations"]
+        message = f"stopped at the time limit {time_limit_s:.3g} s"
+    wall = time.perf_counter() - start
+    x = z * nlp.x_scale
+    g_end = bk.to_numpy(g_fn(z, params)).ravel()
+    viol = float(np.max(np.concatenate([[0.0], (g_end - ubg)[fin_hi], (lbg - g_end)[fin_lo]])))
+    return {"success": success, "message": message, "iterations": iterations,
+            "stopped_at_time_limit": timed_out, "wall_time_s": wall,
+            "objective": _objective(nlp, x, params),
+            "max_constraint_violation_scaled": viol}
+
+
+def _objective(nlp: dn.DesignNLP, x, params) -> float:
+    key = {"aep": "aep_J", "cost": "cost"}.get(nlp.spec.objective)
+    if key is None:
+        return float(x[dn.DESIGN_NAMES.index("leg_force_design_N")])
+    return float(nlp.evaluate(x, params)[1][key])
+
+
+def _comparison(nlp, ipopt: dn.DesignSolution, other: dict) -> dict:
+    return {"ipopt": {"status": ipopt.return_status, "iterations": ipopt.iterations,
+                      "wall_time_s": ipopt.wall_time_s, "objective": ipopt.objective_value,
+                      "n_variables": len(nlp.x_names), "n_rows": len(nlp.row_names)},
+            "slsqp": other,
+            "wall_time_ratio_slsqp_over_ipopt": other["wall_time_s"] / max(ipopt.wall_time_s,
+                                                                            1e-12),
+            "objective_difference": other["objective"] - ipopt.objective_value,
+            "objective_unit": _UNIT[nlp.spec.objective]}
+
+
+def bench_design(spec: dn.DesignSpec, params, limits, bounds, design0,
+                 bin_counts=(5, 10, 20, 40)) -> dict:
+    """The quasi-static NLP: IPOPT against SLSQP from the same start (module docstring), plus
+    the wall time at ``bin_counts`` wind bins and the least-squares exponent of time vs bins."""
+    nlp = dn.design_nlp(spec)
+    x0 = dn.initial_guess(nlp, design0, params, bounds)
+    out = _comparison(nlp, nlp.solve(params, limits, bounds, x0),
+                      slsqp(nlp, params, limits, bounds, x0))
+    growth = []
+    for nbins in bin_counts:
+        speeds = tuple(np.linspace(spec.bin_speeds_m_s[0], spec.bin_speeds_m_s[-1], nbins))
+        t_build = time.perf_counter()
+        sub = dn.design_nlp(replace(spec, bin_speeds_m_s=speeds))
+        build_s = time.perf_counter() - t_build
+        s = sub.solve(params, limits, bounds, dn.initial_guess(sub, design0, params, bounds))
+        growth.append({"n_bins": nbins, "build_s": build_s, "wall_time_s": s.wall_time_s,
+                       "iterations": s.iterations, "status": s.return_status})
+    logs = np.log([[r["n_bins"], r["wall_time_s"]] for r in growth])
+    out.update(growth=growth, growth_exponent=float(np.polyfit(logs[:, 0], logs[:, 1], 1)[0]))
+    return out
+
+
+def bench_periodic_design(spec: dn.DesignSpec, params, limits, bounds, design0,
+                          time_factor: float = 20.0) -> dict:
+    """The periodic NLP's last homotopy stage (design freed) from the orbits at the quasi-static
+    design: IPOPT (cold multipliers) against SLSQP from that same point, SLSQP stopped at
+    ``time_factor`` × IPOPT's wall time (then the ratio is a lower bound)."""
+    nlp = dn.design_nlp(spec)
+    qs = dn.solve_design(dn.qs_spec(spec), params, limits, bounds, design0)
+    x0 = dn.periodic_start(nlp, qs, bounds)
+    held = dict(bounds) | {n: (float(v), float(v)) for n, v in
+                           zip(dn.DESIGN_NAMES, x0[:len(dn.DESIGN_NAMES)], strict=True)}
+    start = nlp.solve(params, limits, held, x0)
+    if not start.ok:
+        return {"error": f"orbits at the quasi-static design: {start.return_status}"}
+    ipopt = nlp.solve(params, limits, bounds, start.x)
+    other = slsqp(nlp, params, limits, bounds, start.x,
+                  time_limit_s=time_factor * max(ipopt.wall_time_s, 1e-3))
+    out = _comparison(nlp, ipopt, other)
+    out["ratio_is_lower_bound"] = other["stopped_at_time_limit"]
+    return out
