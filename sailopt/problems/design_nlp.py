@@ -663,7 +663,10 @@ def _solve_periodic(spec, params, limits, bounds, design0, stages) -> DesignSolu
         final = nlp.solve(params, limits, bounds, x0)
         stages.append(("design free, from the quasi-static cycles", final))
         return final
-    final = nlp.solve(params, limits, bounds, orbits.x, orbits.lam_x, orbits.lam_g, warm=True)
+    # a held variable's bound multiplier is its reduced gradient: meaningless once it is free
+    lam_x = orbits.lam_x.copy()
+    lam_x[:len(DESIGN_NAMES)] = 0.0
+    final = nlp.solve(params, limits, bounds, orbits.x, lam_x, orbits.lam_g, warm=True)
     stages.append(("design free, warm from the orbits", final))
     return final
 

@@ -20,6 +20,9 @@ its mass centre S (seed 000 §3.2), tilt φ (rad, > 0 downwind), state x = [φ, 
   direction (tested); Σ|g_i| is averaged over the sampled directions. The bin's preload s (m) in
   the pattern l_c,i = s g_i/|g| moves the springs' neutral tilt to φ_n = −s/|g|.
 * The pivot is the mass centre, so gravity has no moment (the quasi-static model's choice).
+* The wind is taken at the fixed height H + L_m (the tilt's height change is second order) and
+  the sail is open (the bins lie below the fold speed; the 3-D model's fold schedule is not
+  applied).
 * Electrical power η_gen c_φ φ̇² (the legs' PTO); its cycle average is the bin's power.
 
 Energy balance of the orbit: ∮ M_a φ̇ dt = ∮ (c_φ φ̇² + F_φ φ̇ tanh(φ̇/ω_ε)) dt (tested).
@@ -30,6 +33,12 @@ starts at a turning point), and at every node: tilt within β_M of the profile, 
 G|φ − φ_n| within the spring stroke, leg force G|k(φ − φ_n) + c φ̇| + F_qs within the design
 force; the windage change between intervals within the actuator's rate × T/N (wrapping
 round the cycle); the cycle-mean power within the drag-device bound (C_D at the study's tilt limit).
+
+Two choices to know: "tilt within β_M" is the seeds' operating rule on the TILT (flow breaks
+off at the tilt β_M, seed 000 §3.1); the aerodynamics see the incidence of the apparent wind,
+which on a fast forward stroke exceeds the tilt, stall included. The drag-device row takes C_D
+at the study's tilt limit β; ``sailopt check`` re-checks each orbit against the bound with C_D
+at the orbit's own largest incidence (:func:`incidence_rad`), the device's real drag.
 """
 
 from __future__ import annotations
@@ -56,18 +65,30 @@ FRICTION_RATE_RAD_S = 0.01
 """ω_ε (rad/s) of the smoothed Coulomb friction tanh(φ̇/ω_ε)."""
 
 
-def aero_moment_Nm(phi_rad, rate_rad_s, windage, q, k: dm.ModelConstants):
-    """M_a (N·m, tilt sense) of the planar apparent-wind model (module docstring); ``q`` the
-    parameter vector of :data:`TILT_PARAMETERS` (any indexable, floats or CasADi)."""
-    arm, area, ar, stall, rho, v = (q[i] for i in range(4, 10))
+def _apparent_wind(phi_rad, rate_rad_s, q):
+    arm, v = q[4], q[9]
     s, c = bk.sin(phi_rad), bk.cos(phi_rad)
     wx = v - arm * rate_rad_s * c
     wz = arm * rate_rad_s * s
-    eps2 = dm._SPEED_EPS_M_S**2
     w_n = wx * s + wz * c
-    w2 = wx * wx + wz * wz
     tx, tz = wx - w_n * s, wz - w_n * c
-    w_t = bk.sqrt(tx * tx + tz * tz + eps2)
+    w_t = bk.sqrt(tx * tx + tz * tz + dm._SPEED_EPS_M_S**2)
+    return s, c, wx, wz, w_n, w_t
+
+
+def incidence_rad(phi_rad, rate_rad_s, q):
+    """Incidence θ = atan2(w·n, |w_t|) (rad) of the apparent wind on the torus at (φ, φ̇)."""
+    _, _, _, _, w_n, w_t = _apparent_wind(phi_rad, rate_rad_s, q)
+    return bk.arctan2(w_n, w_t)
+
+
+def aero_moment_Nm(phi_rad, rate_rad_s, windage, q, k: dm.ModelConstants):
+    """M_a (N·m, tilt sense) of the planar apparent-wind model (module docstring); ``q`` the
+    parameter vector of :data:`TILT_PARAMETERS` (any indexable, floats or CasADi)."""
+    arm, area, ar, stall, rho = (q[i] for i in range(4, 9))
+    s, c, wx, wz, w_n, w_t = _apparent_wind(phi_rad, rate_rad_s, q)
+    eps2 = dm._SPEED_EPS_M_S**2
+    w2 = wx * wx + wz * wz
     incidence = bk.arctan2(w_n, w_t)
     c_lift, c_drag = dm.ring_wing_coefficients(incidence, ar, stall, k)
     scale = 0.5 * rho * area * windage * bk.sqrt(w2 + eps2)

@@ -187,7 +187,8 @@ def _check_orbits(result: dict, study, d: dict) -> list[Check]:
     terms = orbit_check.tilt_terms(d, int(d["n_sails"]), study.n_wind_directions, k)
     limits = d | {"spring_stroke_m": study.limits.spring_stroke_m}
     rho = build.air_density_kg_m3(study.site)
-    checks = []
+    checks = [_limit("largest tilt leg rate over every wind direction within G", terms["g_max"],
+                     upper=d["leg_rate_max_m_rad"], unit="m/rad")]
     for orbit in orbits:
         for name, value, limit, unit, ok in orbit_check.check_orbit(
                 orbit, terms, limits, k, rho, math.radians(study.limits.tilt_deg)):

@@ -75,7 +75,8 @@ def problem_inputs(study: DesignStudy):
     bounds = {name: tuple(v) for name, v in study.bounds.model_dump().items()}
     bounds["leg_force_design_N"] = (0.0, lim.leg_force_rating_N)
     bounds["amplitude_rad"] = (0.0, study.tilt_rad)
-    window = (limits["leg_length_min_m"], limits["leg_length_max_m"])
+    # the leg rows keep the sampling margin to these lengths; the window itself is the true one
+    window = (lim.leg_length_min_m, lim.leg_length_max_m)
     bounds["leg_length_closed_m"] = bounds["leg_length_open_m"] = window
     per = study.periodic
     bounds["period_s"] = (per.period_min_s, per.period_max_s)
@@ -186,7 +187,8 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
               "note": "wall times are in solver_stats.csv (they differ between runs)"}
     result = {
         "study": study.model_dump(mode="json"), "kind": study.kind, "design": design,
-        "kpis": kpis, "constraints": constraints, "sensitivities": shown.sensitivities[:40],
+        "kpis": kpis, "constraints": constraints,
+        "sensitivities": do.folded_sensitivities(shown.sensitivities)[:40],
         "audit": audit, "solver": solver, "versions": versions(), "status": status}
     if spec.periodic:
         qs = shown.quasi_static

@@ -60,6 +60,8 @@ def folded_rows(rows, row_scale) -> list[tuple[str, float, float, float, str, fl
     for name, members in groups.items():
         def badness(m):
             v, lo, hi, _u, sc = m
+            if not math.isfinite(v):
+                return math.inf  # a NaN row is the worst of its family, never hidden
             if lo == hi:
                 return abs(v - lo) / sc
             return max(lo - v if math.isfinite(lo) else -math.inf,
@@ -68,3 +70,22 @@ def folded_rows(rows, row_scale) -> list[tuple[str, float, float, float, str, fl
         label = name if len(members) == 1 else f"{name} (worst of {len(members)})"
         out.append((label, v, lo, hi, unit, sc))
     return out
+
+
+_DYNAMICS = (": collocation", ": continuity and periodicity", ": phase,")
+
+
+def folded_sensitivities(sens: list[dict]) -> list[dict]:
+    """Sensitivities per row family: the duals of a family's rows summed (by the envelope
+    theorem, the objective's change when every row of the family is relaxed by one unit
+    together); the orbit equations (collocation, continuity, phase) are dynamics, not limits,
+    and are left out. Largest magnitude first."""
+    groups: dict[tuple[str, str], float] = {}
+    for s in sens:
+        name = s["constraint"]
+        if any(tag in name for tag in _DYNAMICS):
+            continue
+        key = (_NODE.sub("", name), s["unit"])
+        groups[key] = groups.get(key, 0.0) + s["d_objective_d_limit"]
+    out = [{"constraint": n, "d_objective_d_limit": v, "unit": u} for (n, u), v in groups.items()]
+    return sorted(out, key=lambda r: -abs(r["d_objective_d_limit"]))

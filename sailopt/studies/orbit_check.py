@@ -2,11 +2,12 @@
 
 The tilt model's coefficients are rebuilt from the recorded design: the tilt leg rates g from
 :mod:`sailopt.physics.platform`'s numeric Jacobian at home (on the NLP's wind directions for the
-averaged coefficients, on a 4× denser grid for the largest |g_i|), the masses from
+averaged coefficients; the largest |g_i| over every direction exactly, |(g_i(0), g_i(π/2))|), the masses from
 :func:`design_model.mass_properties`. Each orbit is re-simulated from its recorded x(0) over its
 recorded period with SciPy's adaptive DOP853 (rtol 1e-10), interval by interval with the
 recorded windage, the electrical energy integrated as a third state. Checked: the orbit closes,
-tilt within β and β_M, spring deflection and leg force within their limits on the dense samples,
+tilt within β and β_M, spring deflection and leg force within their limits on 32 samples per
+interval,
 cycle power equal to the NLP's within :data:`POWER_REL_TOL`, and the Floquet multipliers of the
 monodromy matrix (central differences of the flow map) inside the unit circle: the windage
 schedule is a function of time, so the cycle is a forced one and every multiplier must be.
@@ -21,6 +22,7 @@ from scipy.integrate import solve_ivp
 
 from ..physics import platform as pf
 from ..physics import sail as sailmod
+from ..physics.limits import drag_device_power_coefficient_max
 from ..problems import design_model as dm
 from ..problems import design_periodic as dp
 
@@ -28,7 +30,9 @@ CLOSURE_TOL = 1e-3
 """Largest |x(T) − x(0)| of a closed orbit in units of the state scales (0.1 rad, 0.3 rad/s)."""
 POWER_REL_TOL = 1e-2
 """Re-simulated cycle power against the NLP's: relative tolerance (plus 1e-4 W absolute)."""
-FLOQUET_MAX = 1.0 - 1e-6
+FLOQUET_MAX = 1.0 - 1e-3
+"""Largest admissible |μ|: the central-difference monodromy carries errors of ≈ 1e-4."""
+SAMPLES_PER_INTERVAL = 32
 
 
 def _g_vectors(geom, pivot_m: float, alphas) -> np.ndarray:
@@ -44,7 +48,8 @@ def tilt_terms(d: dict, n_sails: int, n_alpha: int, k: dm.ModelConstants) -> dic
                                    "mast_length_m"))
     m, l_cm, inertia = dm.mass_properties(n_sails, D, dd, h, Lm, k)
     g = _g_vectors(geom, l_cm, [2 * math.pi * i / n_alpha for i in range(n_alpha)])
-    dense = _g_vectors(geom, l_cm, [2 * math.pi * i / (4 * n_alpha) for i in range(4 * n_alpha)])
+    # g(α) is linear in (cos α, sin α): the exact largest |g_i| over all directions
+    g_0, g_90 = _g_vectors(geom, l_cm, [0.0, 0.5 * math.pi])
     sum_g2 = float(np.mean(np.sum(g**2, axis=1)))
     return {"inertia": inertia, "K_phi": d["stiffness_N_m"] * sum_g2,
             "c_phi": d["damping_N_s_m"] * sum_g2,
@@ -52,7 +57,7 @@ def tilt_terms(d: dict, n_sails: int, n_alpha: int, k: dm.ModelConstants) -> dic
             "arm": Lm - l_cm, "area": n_sails * sailmod.planform_area_m2(D, dd),
             "aspect_ratio": sailmod.aspect_ratio(D, dd),
             "beta_m": dm.breakdown_angle_rad(D, dd, h, k.crest_position),
-            "g_norm": math.sqrt(sum_g2), "g_max_dense": float(np.max(np.abs(dense))),
+            "g_norm": math.sqrt(sum_g2), "g_max": float(np.max(np.hypot(g_0, g_90))),
             "height_m": d["platform_height_m"] + Lm}
 
 
@@ -71,7 +76,8 @@ def _flow(q, windage, t_knots, x0, k, dense=False):
         if not sol.success:
             raise RuntimeError(f"re-simulation failed on interval {i}: {sol.message}")
         if dense:
-            samples += list(sol.sol(np.linspace(t_knots[i], t_knots[i + 1], 9)[1:]).T)
+            samples += list(sol.sol(np.linspace(t_knots[i], t_knots[i + 1],
+                                                SAMPLES_PER_INTERVAL + 1)[1:]).T)
         x = sol.y[:, -1]
     return x, np.array(samples)
 
@@ -92,7 +98,7 @@ def check_orbit(orbit: dict, terms: dict, limits: dict, k: dm.ModelConstants,
     closure = float(np.max(np.abs(end[:2] - x0) / scale))
     power = end[2] / T
     rel = samples[:, 0] - neutral
-    G = terms["g_max_dense"]
+    G = terms["g_max"]
     deflection = G * float(np.max(np.abs(rel)))
     force = G * float(np.max(np.abs(limits["stiffness_N_m"] * rel
                                     + limits["damping_N_s_m"] * samples[:, 1])))
@@ -110,6 +116,10 @@ def check_orbit(orbit: dict, terms: dict, limits: dict, k: dm.ModelConstants,
     tilt = float(np.max(np.abs(samples[:, 0])))
     recorded = float(orbit["mean_power_W"])
     power_err = abs(power - recorded)
+    theta = float(np.max(np.abs(dp.incidence_rad(samples[:, 0], samples[:, 1], q))))
+    c_drag = float(dm.ring_wing_coefficients(theta, terms["aspect_ratio"], terms["beta_m"],
+                                             k)[1])
+    bound = drag_device_power_coefficient_max(c_drag) * 0.5 * rho * terms["area"] * v_sail**3
     return [
         (f"{tag}: closes after one period (re-simulated, DOP853)", closure, CLOSURE_TOL,
          "state scales", closure <= CLOSURE_TOL),
@@ -126,4 +136,6 @@ def check_orbit(orbit: dict, terms: dict, limits: dict, k: dm.ModelConstants,
          power_err <= POWER_REL_TOL * abs(recorded) + 1e-4),
         (f"{tag}: largest Floquet multiplier |μ| (stable cycle)", mu, FLOQUET_MAX, "-",
          mu < FLOQUET_MAX),
+        (f"{tag}: power within drag-device bound, C_D at its incidence {math.degrees(theta):.3g}°",
+         power, bound, "W", power <= bound),
     ]
