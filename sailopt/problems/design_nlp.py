@@ -182,17 +182,18 @@ class _Rows:
         self.names, self.exprs, self.lower, self.upper, self.units, self.scales = ([] for _ in
                                                                                    range(6))
 
-    def add(self, name, expr, lower, upper, unit, scale, per_node: int | None = None):
+    def add(self, name, expr, lower, upper, unit, scale, per_node: int | None = None,
+            node_word: str = "node", sides=(" (upper side)", " (lower side)")):
         """One named row family; a vector expression becomes one row per entry, named by
-        side (2 entries), by node (``per_node`` sides stacked node-major) or by index."""
+        side (2 entries, ``sides``), by node (``per_node`` blocks of all nodes stacked one
+        side after the other; ``node_word`` names the index) or by index."""
         n = expr.numel() if hasattr(expr, "numel") else 1
         if per_node:
             m = n // per_node
-            sides = (" (upper side)", " (lower side)") if per_node == 2 else tuple(
-                f" [{i}]" for i in range(per_node))
-            name = [f"{name}, node {i % m}{sides[i // m]}" for i in range(n)]
+            labels = sides if per_node == 2 else tuple(f" [{i}]" for i in range(per_node))
+            name = [f"{name}, {node_word} {i % m}{labels[i // m]}" for i in range(n)]
         elif n == 2:
-            name = [name + " (upper side)", name + " (lower side)"]
+            name = [name + sides[0], name + sides[1]]
         elif n > 2:
             name = [f"{name} [{i}]" for i in range(n)]
         self.names.append(name)
@@ -357,7 +358,7 @@ def build_expressions(spec: DesignSpec, x, p):
             # by the margin inside: the sampled directions miss the peaks between them
             rows.add(f"{tag}: leg {i + 1} within the cylinder's closed and open lengths",
                      ca.vertcat(L[i] - L_closed, L_open - L[i]), "leg_sampling_margin_m",
-                     ca.inf, "m", 1.0)
+                     ca.inf, "m", 1.0, sides=(" (closed side)", " (open side)"))
             rows.add(f"{tag}: leg {i + 1} force within static envelope",
                      ca.vertcat(f[i] - F_qs, -f[i] - F_qs), -ca.inf, 0.0, "N", _FORCE_ROW_N)
     q_surv = 0.5 * rho * dm.wind_at_height_m_s(v_surv, z_sail, k) ** 2
@@ -481,10 +482,16 @@ class DesignNLP:
         hi = np.array([resolve(v) for v in self._row_upper]) / self._row_scale
         return lo, hi
 
+    def default_bounds(self) -> dict[str, tuple[float, float]]:
+        """Bounds a caller may leave out: the cylinder lengths (the leg rows bound them) and the
+        periodic windage schedule [u_min (vented), 1]."""
+        return {"leg_length_closed_m": (0.0, 1e3), "leg_length_open_m": (0.0, 1e3),
+                "windage_schedule": (self.spec.constants.vented_windage, 1.0)}
+
     def x_bounds(self, bounds: dict[str, tuple[float, float]]) -> tuple[np.ndarray, np.ndarray]:
         """Physical bounds per variable name; bin variables by their base name for all bins (the
         cylinder's closed and open lengths default to [0, 1000] m: the leg rows bound them)."""
-        bounds = {"leg_length_closed_m": (0.0, 1e3), "leg_length_open_m": (0.0, 1e3)} | bounds
+        bounds = self.default_bounds() | bounds
         lo, hi = [], []
         for name in self.x_names:
             base = base_name(name)
@@ -618,7 +625,8 @@ def initial_guess(nlp: DesignNLP, design0: dict, params, bounds) -> np.ndarray:
     for j, sl in enumerate(slices):
         x[sl] = dp.initial_bin_block(terms, float(outs["wind_at_sail_m_s"][j]),
                                      min(beta_m, spec.tilt_limit_rad), bounds["period_s"],
-                                     bounds["windage"], spec.n_intervals, spec.degree,
+                                     (nlp.default_bounds() | bounds)["windage_schedule"],
+                                     spec.n_intervals, spec.degree,
                                      spec.constants)
     return x
 
@@ -632,7 +640,8 @@ def periodic_start(nlp: DesignNLP, qs: DesignSolution, bounds: dict) -> np.ndarr
     period = float(np.clip(qs.outputs["period_s"], *bounds["period_s"]))
     for sl, qsl in zip(bin_slices(spec), bin_slices(qs_spec(spec)), strict=True):
         beta, u, s = qs.x[qsl]
-        x[sl] = dp.bin_block_from_cycle(period, beta, u, s, bounds["windage"],
+        x[sl] = dp.bin_block_from_cycle(period, beta, u, s,
+                                        (nlp.default_bounds() | bounds)["windage_schedule"],
                                         spec.n_intervals, spec.degree)
     return x
 

@@ -113,10 +113,10 @@ def electrical_power_W(x, q):
     return q[11] * q[2] * x[1] ** 2
 
 
-def tilt_cycle_dynamics(k: dm.ModelConstants, windage_bounds=(0.1, 1.0)) -> CycleDynamics:
+def tilt_cycle_dynamics(k: dm.ModelConstants) -> CycleDynamics:
     """The tilt model as a :class:`CycleDynamics` (p = :data:`TILT_PARAMETERS`, one control:
-    the windage), phase φ̇(0) = 0; used by the design NLP and by the certificate's Floquet
-    check."""
+    the windage in [u_min, 1], u_min the vented windage), phase φ̇(0) = 0."""
+    windage_bounds = (k.vented_windage, 1.0)
     return CycleDynamics(
         rhs=lambda x, u, p, d, t: tilt_rhs(x, u[0], p, k),
         power_W=lambda x, u, p, d, t: electrical_power_W(x, p),
@@ -144,7 +144,7 @@ def bin_layout(n_intervals: int, degree: int) -> list[tuple[str, str, float]]:
     for i in range(n_intervals * (degree + 1)):
         rows += [(f"n{i}_{name}", unit, sc) for name, unit, sc in
                  zip(TILT_STATE_NAMES, ("rad", "rad/s"), TILT_STATE_SCALE, strict=True)]
-    rows += [(f"k{i}_windage", "-", 1.0) for i in range(n_intervals)]
+    rows += [(f"k{i}_windage_schedule", "-", 1.0) for i in range(n_intervals)]
     return rows
 
 
@@ -202,7 +202,7 @@ def periodic_bins(spec, terms: dict, xb: list, rho, rows, k: dm.ModelConstants):
         step = U[0, [(i + 1) % N for i in range(N)]] - U  # periodic: U_N = U_0
         rows.add(f"{tag}: windage change within actuator rate",
                  ca.vertcat(step.T, -step.T) - terms["windage_rate"] * T / N, -ca.inf, 0.0,
-                 "-", 0.1, per_node=2)
+                 "-", 0.1, per_node=2, node_word="interval")
         bound = drag_device_power_coefficient_max(cd_limit) * 0.5 * rho * terms["area"] \
             * v_sail**3
         rows.add(f"{tag}: cycle power within drag-device bound", mean_power - bound, -ca.inf,
@@ -235,7 +235,7 @@ def bin_block_from_cycle(period_s: float, amplitude_rad: float, windage: float,
 def initial_bin_block(terms_num: dict, v_sail: float, tilt_cap_rad: float, T_bounds,
                       windage_bounds, n_intervals: int, degree: int, k: dm.ModelConstants):
     """A start for one bin from the design start's numeric terms: T = 2π√(I/K_φ) (clipped to
-    the bounds), φ = φ_c − A cos(2πt/T) with A = ½ of the admissible tilt, the neutral tilt
+    the bounds), φ = −A cos(2πt/T) with A = ½ of the admissible tilt, the neutral tilt
     centring the mean moment at half windage, windage open on the forward stroke (φ̇ > 0)."""
     inertia, stiff = float(terms_num["inertia"]), float(terms_num["K_phi"])
     T = float(np.clip(2.0 * math.pi * math.sqrt(inertia / stiff), *T_bounds))

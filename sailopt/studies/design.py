@@ -75,6 +75,8 @@ def problem_inputs(study: DesignStudy):
     bounds = {name: tuple(v) for name, v in study.bounds.model_dump().items()}
     bounds["leg_force_design_N"] = (0.0, lim.leg_force_rating_N)
     bounds["amplitude_rad"] = (0.0, study.tilt_rad)
+    # the periodic schedule swings between the vented windage and the open one
+    bounds["windage_schedule"] = (study.model.vented_windage, study.bounds.windage[1])
     # the leg rows keep the sampling margin to these lengths; the window itself is the true one
     window = (lim.leg_length_min_m, lim.leg_length_max_m)
     bounds["leg_length_closed_m"] = bounds["leg_length_open_m"] = window

@@ -11,7 +11,7 @@ import numpy as np
 from ..problems import design_nlp as dn
 from ..problems import design_periodic as dp
 
-_NODE = re.compile(r"(, node \d+| \[\d+\])")
+_NODE = re.compile(r"(, (?:node|interval) \d+| \[\d+\])")
 
 
 def orbits(sol: dn.DesignSolution, spec: dn.DesignSpec) -> list[dict]:
