@@ -213,3 +213,39 @@ def test_slsqp_time_limit_is_reported_not_hidden():
     assert out["iterations"] == 0
     assert out["objective"] == pytest.approx(nlp.evaluate(np.clip(x0, *nlp.x_bounds(bounds)),
                                                           params)[1]["aep_J"], rel=1e-12)
+
+
+@pytest.mark.parametrize("phi,rate", [(0.05, 0.0), (0.08, 0.3), (-0.06, -0.4), (0.12, 0.9)])
+def test_tilt_aerodynamics_is_the_3d_model_restricted_to_the_wind_plane(phi, rate):
+    """For a pure tilt about the mass centre in the plane of the wind, the 3-D model's
+    aerodynamic force (physics.dynamics.aerodynamic_load, apparent wind from the body's motion)
+    gives about the mass centre, along the tilt axis, the tilt model's moment M_a(φ, φ̇, u)."""
+    from dataclasses import replace
+
+    from sailopt.physics.dynamics import (
+        aerodynamic_load,
+        mass_centre_arm_m,
+        motion_from_state,
+        state_vector,
+    )
+    from sailopt.problems.simulation_bench import benchmark_station
+
+    model = replace(benchmark_station(), shear_exponent=0.0)  # the tilt model's uniform wind
+    V, u = 7.0, 0.8
+    # wind direction α = 0 blows along +y; a downwind tilt φ is a roll of −φ about x
+    p0 = np.array([0.0, 0.0, 1.0])
+    R = motion_from_state(state_vector(p0, [-phi, 0.0, 0.0])).R
+    assert R[1, 2] == pytest.approx(math.sin(phi))  # the mast leans downwind
+    omega = np.array([-rate, 0.0, 0.0])
+    r_c = mass_centre_arm_m(model, R)
+    x = state_vector(p0, [-phi, 0.0, 0.0], -np.cross(omega, r_c), omega)  # S at rest
+    load = aerodynamic_load(model, motion_from_state(x), u, [V, 0.0])
+    moment_3d = -np.cross(load.arm_m - r_c, load.force_N)[0]
+    aero = model.aero
+    k = dm.ModelConstants(zero_lift_drag_coefficient=aero.zero_lift_drag_coefficient,
+                          oswald_efficiency=aero.oswald_efficiency,
+                          stall_width_rad=aero.stall_width_rad)
+    arm = model.aero_centre_height_m - model.mass.com_height_m
+    q = [1.0, 0.0, 0.0, 0.0, arm, model.sail_area_m2, aero.aspect_ratio, aero.stall_angle_rad,
+         model.air_density_kg_m3, V, 0.0, 0.9]
+    assert dp.aero_moment_Nm(phi, rate, u, q, k) == pytest.approx(moment_3d, rel=1e-9)
