@@ -30,6 +30,16 @@ bound so no figure can break it.
 M̄_j = ¼ Σ w_k (M_open + M_vent)(φ_k). Spring deflection ≤ |g_i|(β_j + s_j/|g|), leg force
 swing k|g_i|(β_j + s_j/|g|) + c|g_i| β_j ω.
 
+ASSUMPTION (also stated in the README's design section): the springs take the tilt only —
+the swing and the mean wind moment, through the centring preload. The weight and the mean
+thrust through S are carried by a constant-force support in each leg (a gas strut or weight
+compensation), so they count in the leg force (F_qs) but not against the spring stroke. Without
+that support a spring of stiffness k would be compressed by F/k before any swing: at the
+shipped optimum (k = 1000 N/m, ≈ 400 kg moving) the weight alone takes ≈ 0.7 m. Charging the
+static envelope to the springs instead makes them stiff enough that the period falls below what
+the windage actuator can follow, and the optimiser finds no swing at all (measured: zero AEP for
+spring strokes of 0.3, 1 and 2 m).
+
 Platform kinematics here take the octahedral platform's sides a, b (m) as numbers OR symbols
 (:mod:`sailopt.physics.platform` needs numeric node arrays); they mirror
 ``platform.leg_lengths_m``/``jacobian``/``tilt_pose`` exactly (checked in the tests).

@@ -20,6 +20,8 @@ its mass centre S (seed 000 §3.2), tilt φ (rad, > 0 downwind), state x = [φ, 
   direction (tested); Σ|g_i| is averaged over the sampled directions. The bin's preload s (m) in
   the pattern l_c,i = s g_i/|g| moves the springs' neutral tilt to φ_n = −s/|g|.
 * The pivot is the mass centre, so gravity has no moment (the quasi-static model's choice).
+  As in the quasi-static model, the springs take the tilt only; the weight and the mean thrust
+  are carried by a constant-force support per leg (ASSUMPTION, see :mod:`design_model`).
 * The wind is taken at the fixed height H + L_m (the tilt's height change is second order) and
   the sail is open (the bins lie below the fold speed; the 3-D model's fold schedule is not
   applied).
