@@ -18,7 +18,7 @@ _UNIT = {"aep": "J", "cost": "cost units", "peak_leg_force": "N"}
 
 
 class _TimeUp(Exception):
-    pass
+    """Raised inside SLSQP's constraint function once its time limit has passed."""
 
 
 def slsqp(nlp: dn.DesignNLP, params, limits, bounds, x0_phys, time_limit_s: float | None = None,
