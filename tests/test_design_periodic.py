@@ -249,3 +249,23 @@ def test_tilt_aerodynamics_is_the_3d_model_restricted_to_the_wind_plane(phi, rat
     q = [1.0, 0.0, 0.0, 0.0, arm, model.sail_area_m2, aero.aspect_ratio, aero.stall_angle_rad,
          model.air_density_kg_m3, V, 0.0, 0.9]
     assert dp.aero_moment_Nm(phi, rate, u, q, k) == pytest.approx(moment_3d, rel=1e-9)
+
+
+def test_rest_stability_of_the_6dof_model():
+    """The 6-DOF station at rest is an inverted pendulum on springs: with stiff legs
+    (k = 1e6 N/m) every eigenvalue of M⁻¹K is positive; with soft ones (k = 1e3 N/m) the
+    weight 9 m above a 0.6/1.0 m platform wins and the two tilt directions, equal by the
+    platform's three-fold symmetry, become unstable. The springs carry the weight at home."""
+    from sailopt.studies.design_full_model import rest_stability
+
+    d = {"outer_diameter_m": 7.4, "inner_diameter_m": 0.3, "section_height_m": 0.55,
+         "mast_length_m": 12.0, "upper_side_m": 0.6, "lower_side_m": 1.0,
+         "platform_height_m": 1.95, "damping_N_s_m": 40.0}
+    stiff = rest_stability(d | {"stiffness_N_m": 1e6}, 2, K)
+    soft = rest_stability(d | {"stiffness_N_m": 1e3}, 2, K)
+    assert stiff["stable"] and min(stiff["eigenvalues_rad2_s2"]) > 0
+    assert abs(stiff["sag_m"]) < 1e-9 and abs(soft["sag_m"]) < 1e-9
+    lam = sorted(soft["eigenvalues_rad2_s2"])
+    assert not soft["stable"] and lam[0] < 0
+    assert lam[0] == pytest.approx(lam[1], rel=1e-9)
+    assert soft["growth_rate_per_s"] == pytest.approx(math.sqrt(-lam[0]), rel=1e-12)

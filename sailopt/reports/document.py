@@ -105,6 +105,8 @@ def _headline(result: dict) -> str:
     text = f"status: **{status}**"
     if failed:
         text += " — failed: " + "; ".join(failed)
+    for flag in result.get("flags", []):
+        text += f" — **!! FLAG: {flag}**"
     flagged = result.get("audit", {}).get("flagged_seed_figures", 0)
     if flagged:
         text += (f" — {flagged} line(s) of the seeds' figures break a physical bound and are "

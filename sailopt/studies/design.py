@@ -17,6 +17,7 @@ from ..problems import design_nlp as dn
 from ..problems.audit import audit_power, audit_summary, format_audit
 from . import build
 from . import design_orbits as do
+from .design_full_model import rest_check
 from .registry import StudyOutcome, register
 from .results import ResultBundle, constraint, quantity, versions
 
@@ -160,6 +161,9 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
         failures.append("physics audit")
     status = ("feasible" if not failures else "infeasible" if shown.status == "infeasible"
               else "not_converged" if not shown.ok else "infeasible")
+    # the reduced models hold the pivot S fixed; the 6-DOF model at rest says whether it stays
+    rest, flags = rest_check({n: shown.value(n) for n in dn.DESIGN_NAMES}, shown.n_sails,
+                             model_constants(study))
     units = dict(zip(dn.DESIGN_NAMES, [u for _, u, _ in dn.DESIGN_VARIABLES], strict=True))
     design = {name: quantity(shown.value(name), units[name]) for name in dn.DESIGN_NAMES}
     design["n_sails"] = quantity(shown.n_sails, "-")
@@ -191,7 +195,8 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
         "study": study.model_dump(mode="json"), "kind": study.kind, "design": design,
         "kpis": kpis, "constraints": constraints,
         "sensitivities": do.folded_sensitivities(shown.sensitivities)[:40],
-        "audit": audit, "solver": solver, "versions": versions(), "status": status}
+        "audit": audit, "solver": solver, "versions": versions(), "status": status,
+        "full_model_at_rest": rest, "flags": flags}
     if spec.periodic:
         qs = shown.quasi_static
         result["orbits"] = orbit_list
@@ -212,6 +217,7 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
         f"  AEP {out['aep_J'] / _KWH_J:.4g} kWh, cost proxy {out['cost']:.4g}, "
         f"peak leg force {shown.value('leg_force_design_N'):.4g} N, κ {kappa:.3g}",
         *[f"  FAILED: {f}" for f in failures],
+        *[f"  !! FLAG: {f}" for f in flags],
         "  physics audit:", "    " + format_audit(audit_lines).replace("\n", "\n    ")])
     return StudyOutcome(bundle, text, ok=not failures, failures=failures)
 

@@ -19,7 +19,8 @@ from ..config.studies import ParetoStudy
 from ..problems.audit import audit_power, audit_summary
 from ..problems.pareto import FrontPoint, epsilon_chain, mark_front
 from . import build
-from .design import problem_inputs
+from .design import model_constants, problem_inputs
+from .design_full_model import rest_check
 from .points import Execution, run_points
 from .registry import StudyOutcome, register
 from .results import atomic_write_text, points_folder, quantity, to_json_text, versions
@@ -137,6 +138,8 @@ def run_pareto(study: ParetoStudy, base_dir: Path | None = None, quiet: bool = F
     if audit["verdict"] != "pass":
         failures.append("physics audit")
     status = ("feasible" if not failures else "not_converged" if n_failed else "infeasible")
+    rest, flags = (None, []) if chosen is None else rest_check(
+        front[chosen].design, front[chosen].n_sails, model_constants(study))
     result = {
         "study": study_json, "kind": study.kind, "status": status,
         "design": {"chosen_point": quantity(chosen, "-", "index of the chosen design on the front "
@@ -158,7 +161,7 @@ def run_pareto(study: ParetoStudy, base_dir: Path | None = None, quiet: bool = F
         "solver": {"status": "success" if not n_failed else "not converged at some points",
                    "name": "ipopt, ε-constraint chain", "warm_start": study.pareto.warm_start,
                    "total_iterations": iterations},
-        "versions": versions()}
+        "versions": versions(), "full_model_at_rest": rest, "flags": flags}
     b_header = ["epsilon", "n_sails", "label", "status", "return_status", "aep_kWh", "cost",
                 "peak_leg_force_N", "iterations", "warm",
                 *sorted(front[0].design)]
@@ -175,7 +178,8 @@ def run_pareto(study: ParetoStudy, base_dir: Path | None = None, quiet: bool = F
         *[f"  {lab:9} {study.pareto.limit} ≤ {p.epsilon:9.4g}: AEP {p.aep_J / _KWH_J:8.4g} kWh, "
           f"cost {p.cost:8.4g}, n_sails {p.n_sails} ({p.return_status})"
           for p, lab in zip(front, labels, strict=True)],
-        f"  chosen: point {chosen}" if chosen is not None else "  no design chosen"])
+        f"  chosen: point {chosen}" if chosen is not None else "  no design chosen",
+        *[f"  !! FLAG (chosen design): {f}" for f in flags]])
     return StudyOutcome(bundle, text, ok=not failures, failures=failures,
                         run_notes={"pareto_points_reused": reused})
 
