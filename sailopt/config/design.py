@@ -84,6 +84,10 @@ class DesignLimits(Strict):
     sampling_margin_m: Annotated[float, Field(ge=0, le=0.5, allow_inf_nan=False)] = 0.01
     windage_rate_max_per_s: Positive = 0.5
     """Fastest windage change of the inflate/vent actuator (windage fraction per s)."""
+    rest_tilt_frequency_min_rad_s: Positive = 0.5
+    """Lowest admissible natural frequency of the station's lowest tilt mode at rest (rad/s):
+    the 6-DOF stiffness (legs, their geometric terms, gravity) must exceed the tilt inertia
+    times its square, a margin against tipping over (ASSUMPTION: 0.5 rad/s, a 12.6 s period)."""
 
     @model_validator(mode="after")
     def _window(self):

@@ -92,7 +92,7 @@ def bench_design(spec: dn.DesignSpec, params, limits, bounds, design0,
     """The quasi-static NLP: IPOPT against SLSQP from the same start (module docstring), plus
     the wall time at ``bin_counts`` wind bins and the least-squares exponent of time vs bins."""
     nlp = dn.design_nlp(spec)
-    x0 = dn.initial_guess(nlp, design0, params, bounds)
+    x0 = dn.initial_guess(nlp, design0, params, bounds, limits)
     out = _comparison(nlp, nlp.solve(params, limits, bounds, x0),
                       slsqp(nlp, params, limits, bounds, x0))
     growth = []
@@ -101,7 +101,7 @@ def bench_design(spec: dn.DesignSpec, params, limits, bounds, design0,
         t_build = time.perf_counter()
         sub = dn.design_nlp(replace(spec, bin_speeds_m_s=speeds))
         build_s = time.perf_counter() - t_build
-        s = sub.solve(params, limits, bounds, dn.initial_guess(sub, design0, params, bounds))
+        s = sub.solve(params, limits, bounds, dn.initial_guess(sub, design0, params, bounds, limits))
         growth.append({"n_bins": nbins, "build_s": build_s, "wall_time_s": s.wall_time_s,
                        "iterations": s.iterations, "status": s.return_status})
     logs = np.log([[r["n_bins"], r["wall_time_s"]] for r in growth])

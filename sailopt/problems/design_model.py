@@ -2,19 +2,24 @@
 cycle method made consistent), for the design NLP of :mod:`sailopt.problems.design_nlp`.
 
 **Cycle.** In a wind bin V_j (at the sail's height) the working body swings in the wind plane
-between −β_j and +β_j about its mass centre S (seed 000 §3.2). Forward stroke (−β → +β, downwind)
+between −β_j and +β_j about the pivot P of its lowest tilt mode at rest (the seeds swing it about
+the mass centre S, seed 000 §3.2, where the legs' compliance lets it fall over:
+:func:`lowest_tilt_mode`). Forward stroke (−β → +β, downwind)
 with the sail open at windage u_j ≤ 1, return stroke vented at u_min. The aerodynamic moment about
-S is M(φ) = r_a q n A_p u (C_D(φ) cos φ − C_L(φ) sin φ) (drag at vertical arm r_a cos φ, lift at
-horizontal arm r_a sin φ; r_a = mast length − L_cm), C_L, C_D the smooth ring-wing coefficients on
+P is M(φ) = r_a q n A_p u (C_D(φ) cos φ − C_L(φ) sin φ) (drag at vertical arm r_a cos φ, lift at
+horizontal arm r_a sin φ; r_a = mast length − z_p), C_L, C_D the smooth ring-wing coefficients on
 the planform area A_p (:mod:`sailopt.physics.aero`) at incidence φ, and q = ½ρ(V ∓ v̄)² with the
 APPARENT wind: v̄ = r_a·2β_jω/π is the mean sail speed of a sinusoidal swing, subtracted on the
 forward stroke (q signed, ½ρ(V − v̄)|V − v̄|, smoothed) and added on the return.
 
-**Period.** Legs are springs k; a tilt about the axis normal to the wind plane through S moves the
-legs by g_i = ∂L_i/∂φ = (J t)_i with the unit tilt twist t = [e × (−z_S ẑ); e], e = −(cos α,
-sin α, 0). So K_φ = tᵀJᵀ diag(k) J t − m g (L_cm − z_S) = k Σ g_i² (the gravity term vanishes
-because S is the mass centre; it is kept in :func:`tilt_stiffness_Nm_rad` for other pivots),
-averaged over the wind directions sampled; ω = √(K_φ/I_S), T = 2π/ω.
+**Period.** The 6×6 stiffness at rest K (:func:`rest_stiffness_matrix`: legs k JᵀJ, the
+geometric stiffness of the leg forces that carry the weight, gravity) and the rigid body's mass
+matrix give the lowest mode of the wind-plane pair (translation along d̂, tilt about e): its
+eigenvalue λ = ω² and its pivot P, z_p above the upper centroid (:func:`lowest_tilt_mode`). A
+tilt about P moves the legs by g_i = ∂L_i/∂φ = (J t)_i with the unit tilt twist
+t = [e × (−z_p ẑ); e], e = −(cos α, sin α, 0); I_P = I_S + m (L_cm − z_p)², K_φ = λ I_P (which
+is k Σ g_i² − m g (L_cm − z_p) plus the geometric terms), T = 2π/ω. The design NLP requires
+λ ≥ ω_min² (the rest pose is stable with a margin) and positive vertical and yaw stiffness.
 
 **Work and power.** Cycle work of the wind W_a = ∫M_open dφ − ∫M_vent dφ (6-point Gauss–Legendre
 in φ/β); friction F_c per leg dissipates W_f = 4 β F_c Σ|g_i|; the PTO (damping c per leg, c_φ =
@@ -310,3 +315,81 @@ def trimmed_windage(result: CycleResult, windage, vented_windage) -> float:
         return float(vented_windage)
     need = float(result.work_pto_J) + float(result.work_vented_J) + float(result.work_friction_J)
     return float(np.clip(float(windage) * need / w_open, vented_windage, windage))
+
+
+# --- the station at rest: 6×6 stiffness and its lowest tilt mode ------------------------------
+
+def _skew(v):
+    return ca.vertcat(ca.horzcat(0, -v[2], v[1]), ca.horzcat(v[2], 0, -v[0]),
+                      ca.horzcat(-v[1], v[0], 0))
+
+
+def rest_stiffness_matrix(a_m, b_m, height_m, k_N_m, mass_kg, mass_centre_m,
+                          home_yaw_rad=DEFAULT_HOME_YAW_RAD):
+    """K (6×6; N/m, N/rad, N·m/rad) of the station at rest in still air about its home pose, for
+    twists (upper-centroid translation m, rotation vector rad): the legs' k JᵀJ, the geometric
+    stiffness of the leg forces f that carry the weight (Griffis & Duffy 1993, as
+    :func:`sailopt.physics.platform.stiffness_matrix`; with Q_i = (I − u_i u_iᵀ)/L_i,
+    K_geo = −Σ f [[Q_i, −Q_i[r_i]×], [[r_i]×Q_i, [u_i]×[r_i]× − [r_i]×Q_i[r_i]×]]) and gravity's
+    −m g L_cm on the two tilts. The home legs of the octahedral platform are congruent, so each
+    carries f = m g L₀/(6H) (compression; the constant-force supports of the design models, or
+    springs pre-compressed by f/k: the same K). K positive definite ⇔ the rest pose is stable
+    (Lagrange–Dirichlet). Floats or CasADi symbols; the 12-state model's linearization is the
+    test oracle."""
+    sym = bk.is_symbolic(a_m, b_m, height_m, k_N_m, mass_kg, mass_centre_m)
+    cast = (lambda v: v) if sym else float
+    a, b, H, kk, m, l_cm = (cast(v) for v in (a_m, b_m, height_m, k_N_m, mass_kg,
+                                               mass_centre_m))
+    r, d = leg_vectors_m(a, b, ca.vertcat(0.0, 0.0, H) if sym else [0.0, 0.0, H], np.eye(3),
+                         home_yaw_rad)
+    r, d = (v if sym else ca.DM(v) for v in (r, d))
+    L = ca.sqrt(ca.sum1(d * d))
+    f = m * GRAVITY_M_S2 * L[0] / (6.0 * H)
+    K = ca.SX.zeros(6, 6) if sym else ca.DM.zeros(6, 6)
+    eye = ca.DM.eye(3)
+    for i in range(6):
+        u = d[:, i] / L[i]
+        ri = r[:, i]
+        row = ca.vertcat(u, ca.cross(ri, u))
+        Q = (eye - ca.mtimes(u, u.T)) / L[i]
+        Sr, Su = _skew(ri), _skew(u)
+        geo = ca.vertcat(ca.horzcat(Q, -ca.mtimes(Q, Sr)),
+                         ca.horzcat(ca.mtimes(Sr, Q),
+                                    ca.mtimes(Su, Sr) - ca.mtimes(ca.mtimes(Sr, Q), Sr)))
+        K = K + kk * ca.mtimes(row, row.T) - f * geo
+    tilt = m * GRAVITY_M_S2 * l_cm
+    K[3, 3] = K[3, 3] - tilt
+    K[4, 4] = K[4, 4] - tilt
+    return K if sym else np.asarray(K)
+
+
+@dataclass(frozen=True)
+class TiltMode:
+    """The lowest mode of the wind-plane pair (translation along d̂, tilt about e) at rest:
+    eigenvalue λ = ω² (rad²/s², < 0 unstable), pivot height z_p (m above the upper centroid:
+    the point of the mast at rest in the mode), inertia about the pivot I_p (kg·m²), tilt
+    stiffness K_φ = λ I_p (N·m/rad), and the 2×2 stiffness K_yy (N/m) of pure translation."""
+
+    eigenvalue_rad2_s2: object
+    pivot_height_m: object
+    inertia_kg_m2: object
+    stiffness_Nm_rad: object
+    translation_stiffness_N_m: object
+
+
+def lowest_tilt_mode(K, mass_kg, mass_centre_m, inertia_kg_m2) -> TiltMode:
+    """Lowest generalized eigenpair of (K₂, M₂) for the wind plane of α = 0 (d̂ = ŷ, e = −x̂):
+    K₂ = PᵀKP, M₂ = [[m, m L_cm], [m L_cm, I_S + m L_cm²]] (the mass centre moves (ẏ + L_cm φ̇) d̂).
+    On a platform with three mirror planes the pair is decoupled from the rest of K for every α
+    (tested), so this is an exact mode of the 6-DOF linearization. Mode [y, φ] = [−z_p, 1]:
+    z_p = (K₁₂ − λ M₁₂)/(K₁₁ − λ M₁₁); λ by the cancellation-free root 2c/(b + √(b² − 4ac))."""
+    k11, k12, k22 = K[1, 1], -K[1, 3], K[3, 3]
+    m11, m12 = mass_kg, mass_kg * mass_centre_m
+    m22 = inertia_kg_m2 + mass_kg * mass_centre_m**2
+    a = m11 * m22 - m12**2
+    b = k11 * m22 + k22 * m11 - 2.0 * k12 * m12
+    c = k11 * k22 - k12**2
+    lam = 2.0 * c / (b + bk.sqrt(b * b - 4.0 * a * c))
+    z_p = (k12 - lam * m12) / (k11 - lam * m11)
+    inertia = inertia_kg_m2 + mass_kg * (mass_centre_m - z_p) ** 2
+    return TiltMode(lam, z_p, inertia, lam * inertia, k11)

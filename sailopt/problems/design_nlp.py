@@ -49,7 +49,7 @@ PARAMETERS = ("air_density_kg_m3", "distribution_1", "distribution_2", "survival
               "load_factor", "windage_rate_max_per_s")
 LIMITS = ("leg_length_min_m", "leg_length_max_m", "cylinder_dead_length_m",
           "leg_sampling_margin_m", "spring_stroke_m",
-          "condition_number_max",
+          "condition_number_max", "rest_tilt_eigenvalue_min_rad2_s2",
           "cost_budget", "aep_min_J", "mass_max_kg")
 OBJECTIVES = ("aep", "cost", "peak_leg_force")
 POWER_MODELS = ("quasi_static", "periodic")
@@ -292,25 +292,33 @@ def build_expressions(spec: DesignSpec, x, p):
     area = n * sailmod.planform_area_m2(D, d)
     ar = sailmod.aspect_ratio(D, d)
     beta_m = dm.breakdown_angle_rad(D, d, h, k.crest_position)
-    m, l_cm, inertia = dm.mass_properties(n, D, d, h, Lm, k)
-    arm = Lm - l_cm
+    m, l_cm, inertia_cm = dm.mass_properties(n, D, d, h, Lm, k)
+    # the reduced models swing about the pivot of the station's lowest tilt mode at rest (the
+    # 6-DOF stiffness with the loaded legs' geometric terms and gravity), not about S
+    K_rest = dm.rest_stiffness_matrix(a, b, H, kk, m, l_cm, k.home_yaw_rad)
+    mode = dm.lowest_tilt_mode(K_rest, m, l_cm, inertia_cm)
+    pivot = mode.pivot_height_m
+    inertia = mode.inertia_kg_m2
+    arm = Lm - pivot
     z_sail = H + Lm
     home = ca.vertcat(0.0, 0.0, H)
     J0, L0 = dm.jacobian_and_lengths(a, b, home, np.eye(3), k.home_yaw_rad)
     sum_g2, sum_abs_g = 0.0, 0.0
     for al in spec.alphas_rad:
-        g = dm.tilt_leg_rates(J0, l_cm, al)
+        g = dm.tilt_leg_rates(J0, pivot, al)
         sum_g2 = sum_g2 + ca.sumsqr(g) / spec.n_alpha
         sum_abs_g = sum_abs_g + ca.sum1(bk.smooth_abs(g, 1e-4)) / spec.n_alpha
     # g(α) = J t(α) is linear in (cos α, sin α): max over ALL directions of |g_i| is exactly
     # |(g_i(0), g_i(π/2))|, so G bounds every wind direction, not only the sampled ones
-    g_0, g_90 = dm.tilt_leg_rates(J0, l_cm, 0.0), dm.tilt_leg_rates(J0, l_cm, 0.5 * math.pi)
+    g_0, g_90 = dm.tilt_leg_rates(J0, pivot, 0.0), dm.tilt_leg_rates(J0, pivot, 0.5 * math.pi)
     for i in range(6):
         rows.add(f"tilt leg rate within G for every wind direction, leg {i + 1}",
                  g_0[i] ** 2 + g_90[i] ** 2 - G**2, -ca.inf, 0.0, "m²/rad²", 1.0)
     g_norm = ca.sqrt(sum_g2)
-    K_phi = dm.tilt_stiffness_Nm_rad(kk, sum_g2, m, l_cm, l_cm)
-    omega = ca.sqrt(K_phi / inertia)
+    K_phi = mode.stiffness_Nm_rad
+    # floored so that an iterate outside the stable region evaluates (the stability row keeps
+    # the solution far above the floor, where the smoothing error is below 1e-12 rad²/s²)
+    omega = ca.sqrt(bk.smooth_max(mode.eigenvalue_rad2_s2, 1e-6, 1e-7))
     c_phi = c * sum_g2
     friction_per_rad = 4.0 * k.friction_N * sum_abs_g
 
@@ -342,7 +350,7 @@ def build_expressions(spec: DesignSpec, x, p):
                             for sg in (1.0, -1.0)]
     for al, phi in poses:
         R = tilt_rotation(al, phi)
-        pos = dm.tilt_position_m(H, l_cm, R)
+        pos = dm.tilt_position_m(H, pivot, R)
         J, L = dm.jacobian_and_lengths(a, b, pos, R, k.home_yaw_rad)
         cl, cd = dm.ring_wing_coefficients(phi, ar, beta_m, k)
         q = 0.5 * rho * v_op_sail**2 * area
@@ -387,11 +395,21 @@ def build_expressions(spec: DesignSpec, x, p):
     rows.add("cost proxy within budget", cost, -ca.inf, "cost_budget", "cost units", COST_SCALE)
     rows.add("AEP at least the minimum", aep, "aep_min_J", ca.inf, "J", AEP_SCALE_J)
     rows.add("moving mass within limit", m, -ca.inf, "mass_max_kg", "kg", 100.0)
-    rows.add("tilt stiffness positive", K_phi, 1.0, ca.inf, "N·m/rad", 1e4)
+    # K positive definite (stable rest pose): by the three mirror planes K splits into the
+    # wind-plane pairs (translation, tilt), whose lowest eigenvalue is the tilt mode's, and the
+    # vertical and yaw directions
+    rows.add("rest stability: tilt mode eigenvalue at least the minimum",
+             mode.eigenvalue_rad2_s2, "rest_tilt_eigenvalue_min_rad2_s2", ca.inf, "rad²/s²", 1.0)
+    rows.add("rest stability: vertical stiffness positive", K_rest[2, 2], 1.0, ca.inf, "N/m",
+             1e4)
+    rows.add("rest stability: yaw stiffness positive", K_rest[5, 5], 1.0, ca.inf, "N·m/rad",
+             1e3)
 
     outputs = {key: ca.vertcat(*vals) for key, vals in outs.items()}
     outputs.update({
         "aep_J": aep, "cost": cost, "mass_kg": m, "mass_centre_m": l_cm,
+        "pivot_height_m": pivot, "rest_tilt_eigenvalue_rad2_s2": mode.eigenvalue_rad2_s2,
+        "rest_vertical_stiffness_N_m": K_rest[2, 2], "rest_yaw_stiffness_Nm_rad": K_rest[5, 5],
         "inertia_kg_m2": inertia, "tilt_stiffness_Nm_rad": K_phi, "omega_rad_s": omega,
         "period_s": 2.0 * math.pi / omega, "planform_area_m2": area, "aspect_ratio": ar,
         "breakdown_angle_rad": beta_m, "condition_proxy": kappa, "leg_rate_norm_m_rad": g_norm,
@@ -592,8 +610,10 @@ def design_nlp(spec: DesignSpec) -> DesignNLP:
     return _CACHE[spec]
 
 
-def initial_guess(nlp: DesignNLP, design0: dict, params, bounds) -> np.ndarray:
-    """Physical x0: the given design values, F_qs, G, F_des from the model at the start, and per
+def initial_guess(nlp: DesignNLP, design0: dict, params, bounds, limits=None) -> np.ndarray:
+    """Physical x0: the given design values (the stiffness softened to the actuator, then
+    stiffened until the rest pose is stable, :func:`_stiffen_to_stability`), F_qs, G, F_des from
+    the model at the start, and per
     bin either (quasi-static) β_j at half the admissible amplitude, u_j = 1 and the centring
     preload, or (periodic) :func:`design_periodic.initial_bin_block`."""
     spec = nlp.spec
@@ -602,6 +622,7 @@ def initial_guess(nlp: DesignNLP, design0: dict, params, bounds) -> np.ndarray:
         x[i] = float(design0[name]) if name in design0 else float(np.mean(bounds.get(name,
                                                                                   (0.0, 0.0))))
     _soften_to_actuator(nlp, x, params, bounds)
+    _stiffen_to_stability(nlp, x, params, bounds, limits)
     home = nlp.evaluate(x, params)[1]["home_leg_lengths_m"]
     for name, value in (("leg_length_closed_m", 0.9 * min(home)),
                         ("leg_length_open_m", 1.1 * max(home))):
@@ -659,7 +680,7 @@ def _solve_periodic(spec, params, limits, bounds, design0, stages) -> DesignSolu
     qs = solve_design(qs_spec(spec), params, limits, bounds, design0)
     stages.append(("quasi-static design (start of the homotopy)", qs))
     if not qs.ok:
-        x0 = initial_guess(nlp, design0, params, bounds)
+        x0 = initial_guess(nlp, design0, params, bounds, limits)
         final = nlp.solve(params, limits, bounds, x0)
         stages.append(("cold start", final))
         return final
@@ -692,6 +713,28 @@ def _soften_to_actuator(nlp: DesignNLP, x: np.ndarray, params, bounds) -> None:
         x[i] = float(np.clip(x[i] * (outs["period_s"] / need) ** 2, *bounds["stiffness_N_m"]))
 
 
+def _stiffen_to_stability(nlp: DesignNLP, x: np.ndarray, params, bounds, limits) -> None:
+    """Raise the start's spring stiffness (bisection in log k, within its bounds) until the tilt
+    mode's eigenvalue at rest is twice the limit's: an unstable start has an imaginary tilt
+    frequency, where neither power model is defined."""
+    i = DESIGN_NAMES.index("stiffness_N_m")
+    floor = float((limits or {}).get("rest_tilt_eigenvalue_min_rad2_s2", 0.0))
+    target = max(2.0 * floor, 1e-3)
+
+    def eigenvalue(stiffness):
+        x[i] = stiffness
+        return float(nlp.evaluate(x, params)[1]["rest_tilt_eigenvalue_rad2_s2"])
+
+    lo, hi = x[i], float(bounds["stiffness_N_m"][1])
+    if eigenvalue(lo) >= target or eigenvalue(hi) < target:
+        x[i] = lo if eigenvalue(lo) >= target else hi
+        return
+    for _ in range(40):
+        mid = math.sqrt(lo * hi)
+        lo, hi = (mid, hi) if eigenvalue(mid) < target else (lo, mid)
+    x[i] = hi
+
+
 def solve_design(spec: DesignSpec, params, limits: dict, bounds: dict, design0: dict,
                  relax_force: float = 10.0) -> DesignSolution:
     """Cold solve from the start; if IPOPT fails there, the homotopy: the leg-force rating relaxed
@@ -705,7 +748,7 @@ def solve_design(spec: DesignSpec, params, limits: dict, bounds: dict, design0: 
                          "wall_time_s": s.wall_time_s} for name, s in stages]
         return final
     nlp = design_nlp(spec)
-    x0 = initial_guess(nlp, design0, params, bounds)
+    x0 = initial_guess(nlp, design0, params, bounds, limits)
     final = nlp.solve(params, limits, bounds, x0)
     stages = [("cold start", final)]
     if not final.ok:

@@ -3,24 +3,29 @@ by direct collocation (free period, :func:`sailopt.problems.periodic.collocation
 with the design variables inside the dynamics.
 
 **Model: the consistent model reduced to its tilt mode.** The body swings in the wind plane about
-its mass centre S (seed 000 §3.2), tilt φ (rad, > 0 downwind), state x = [φ, φ̇]:
+the pivot P of its lowest tilt mode at rest (:func:`design_model.lowest_tilt_mode`: the 6-DOF
+stiffness with the loaded legs' geometric terms and gravity, the rigid body's mass matrix; P is
+z_p above the upper centroid), tilt φ (rad, > 0 downwind), state x = [φ, φ̇]:
 
-    I_S φ̈ = M_a(φ, φ̇, u) − K_φ (φ − φ_n) − c_φ φ̇ − F_φ tanh(φ̇/ω_ε)
+    I_P φ̈ = M_a(φ, φ̇, u) − K_φ (φ − φ_n) − c_φ φ̇ − F_φ tanh(φ̇/ω_ε)
 
-* M_a: the aerodynamic moment about S of :func:`sailopt.physics.dynamics.aerodynamic_load`
-  restricted to the plane: sail centre at r_a (sin φ, cos φ) from S, apparent wind
+* M_a: the aerodynamic moment about P of :func:`sailopt.physics.dynamics.aerodynamic_load`
+  restricted to the plane: sail centre at r_a (sin φ, cos φ) from P (r_a = L_m − z_p), apparent wind
   w = (v − r_a φ̇ cos φ, r_a φ̇ sin φ) (downwind, up), torus axis n = (sin φ, cos φ), incidence
   θ = atan2(w·n, |w_t|), F = ½ρ A u |w| (C_D w + (C_L/|w_t|)(|w|² n − (w·n) w)),
   M_a = r_a (cos φ F_x − sin φ F_z); C_L, C_D the ring-wing coefficients of
   :func:`design_model.ring_wing_coefficients` on the planform area A with the profile's β_M as
   stall angle; u ∈ [u_min, 1] the windage, a control per collocation interval.
 * Legs (linearised about home, :mod:`design_model`): leg i stretches g_i (φ − φ_n) with
-  g = ∂L/∂φ; K_φ = k Σ g_i², c_φ = c Σ g_i², F_φ = F_c Σ|g_i| (friction of each leg, smoothed over
+  g = ∂L/∂φ about P; K_φ = λ I_P (λ the mode's eigenvalue: legs, geometric stiffness and
+  gravity's −m g (L_cm − z_p)), c_φ = c Σ g_i², F_φ = F_c Σ|g_i| (friction of each leg, smoothed over
   ω_ε = 0.01 rad/s). By the platform's three-fold symmetry Σ g_i² is the same for every wind
   direction (tested); Σ|g_i| is averaged over the sampled directions. The bin's preload s (m) in
   the pattern l_c,i = s g_i/|g| moves the springs' neutral tilt to φ_n = −s/|g|.
-* The pivot is the mass centre, so gravity has no moment (the quasi-static model's choice).
-  As in the quasi-static model, the springs take the tilt only; the weight and the mean thrust
+* The mode is the exact lowest eigenpair of the 6-DOF linearization at rest (the wind-plane
+  pair is decoupled from the other directions by the platform's mirror planes; tested against
+  the 12-state model); the second, stiffer wind-plane mode is truncated. As in the quasi-static
+  model, the springs take the tilt only; the weight and the mean thrust
   are carried by a constant-force support per leg (ASSUMPTION, see :mod:`design_model`).
 * The wind is taken at the fixed height H + L_m (the tilt's height change is second order) and
   the sail is open (the bins lie below the fold speed; the 3-D model's fold schedule is not

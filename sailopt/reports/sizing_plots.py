@@ -136,7 +136,7 @@ def design_3d_png(result: dict) -> bytes:
                                        d["platform_height_m"])
     beta = math.radians(result["study"]["limits"]["tilt_deg"])
     return station_drawing_png(
-        geom, result["kpis"]["mass_centre_height_m"], d["outer_diameter_m"],
+        geom, result["kpis"]["tilt_pivot_height_m"], d["outer_diameter_m"],
         d["inner_diameter_m"], d["mast_length_m"], beta,
         f"optimum: {int(d['n_sails'])} sail(s) of D = {d['outer_diameter_m']:.2f} m, mast "
         f"{d['mast_length_m']:.2f} m, platform a/b/H = {d['upper_side_m']:.2f}/"

@@ -134,7 +134,7 @@ def _check_design(result: dict, study, tables: dict) -> list[Check]:
     lim = study.limits
     geom = pf.PlatformGeometry.octahedral(d["upper_side_m"], d["lower_side_m"],
                                           d["platform_height_m"])
-    pivot = float(result["kpis"]["mass_centre_height_m"])
+    stability, pivot = _check_rest(result, study, d)
     n_alpha = 4 * study.n_wind_directions
     lmin, lmax, kmax = math.inf, -math.inf, 0.0
     beta = math.radians(lim.tilt_deg)
@@ -145,7 +145,7 @@ def _check_design(result: dict, study, tables: dict) -> list[Check]:
             L = pf.leg_lengths_m(geom, p, R)
             lmin, lmax = min(lmin, float(L.min())), max(lmax, float(L.max()))
             kmax = max(kmax, pf.condition_number(geom, p, R))
-    checks = [
+    checks = stability + [
         _limit(f"condition number on {n_alpha}×11 poses (SVD)", kmax,
                upper=lim.condition_number_max),
         _limit(f"shortest leg on {n_alpha}×11 poses", lmin, lower=lim.leg_length_min_m, unit="m"),
@@ -172,6 +172,32 @@ def _check_design(result: dict, study, tables: dict) -> list[Check]:
     if study.power_model == "periodic":
         checks += _check_orbits(result, study, d)
     return checks
+
+
+def _check_rest(result: dict, study, d: dict) -> tuple[list[Check], float]:
+    """The design as the 12-state model at rest (studies/design_full_model): every eigenvalue of
+    M⁻¹K positive, the tilt mode's within the study's frequency limit, the wind-plane pair
+    decoupled (the reduced models' premise) and the recorded pivot reproduced. Returns the
+    checks and the recomputed pivot height (m), about which the poses are sampled."""
+    from .design import model_constants
+    from .design_full_model import rest_stability, rest_tilt_mode
+
+    k = model_constants(study)
+    n = int(d["n_sails"])
+    rest = rest_stability(d, n, k)
+    mode = rest_tilt_mode(d, n, k)
+    lam_min = min(rest["eigenvalues_rad2_s2"])
+    floor = study.limits.rest_tilt_frequency_min_rad_s ** 2
+    checks = [
+        Check("6-DOF model at rest: smallest eigenvalue of M⁻¹K (stable if > 0)", lam_min, 0.0,
+              "rad²/s²", bool(lam_min > 0.0)),
+        _limit("6-DOF model at rest: tilt mode eigenvalue within the frequency limit",
+               mode["eigenvalue_rad2_s2"], lower=floor, unit="rad²/s²"),
+        _limit("wind-plane pair (translation, tilt) decoupled from the other directions",
+               mode["coupling"], upper=1e-9, unit="relative"),
+        _reproduced("tilt pivot height", mode["pivot_height_m"],
+                    float(result["kpis"]["tilt_pivot_height_m"]), "m")]
+    return checks, mode["pivot_height_m"]
 
 
 def _check_orbits(result: dict, study, d: dict) -> list[Check]:

@@ -72,6 +72,7 @@ def problem_inputs(study: DesignStudy):
               "leg_sampling_margin_m": lim.sampling_margin_m,
               "spring_stroke_m": lim.spring_stroke_m,
               "condition_number_max": lim.condition_number_max, "cost_budget": lim.cost_budget,
+              "rest_tilt_eigenvalue_min_rad2_s2": lim.rest_tilt_frequency_min_rad_s**2,
               "aep_min_J": lim.aep_min_J, "mass_max_kg": lim.mass_max_kg}
     bounds = {name: tuple(v) for name, v in study.bounds.model_dump().items()}
     bounds["leg_force_design_N"] = (0.0, lim.leg_force_rating_N)
@@ -103,7 +104,7 @@ def _platform_check(sol: dn.DesignSolution, spec: dn.DesignSpec, params):
     rows = []
     for al in spec.alphas_rad:
         for phi in (spec.tilt_limit_rad, -spec.tilt_limit_rad):
-            p, R = pf.tilt_pose(geom, al, phi, sol.outputs["mass_centre_m"])
+            p, R = pf.tilt_pose(geom, al, phi, sol.outputs["pivot_height_m"])
             lengths = pf.leg_lengths_m(geom, p, R)
             rows.append([math.degrees(al), math.degrees(phi), *lengths.tolist(),
                          pf.condition_number(geom, p, R)])
@@ -161,7 +162,7 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
         failures.append("physics audit")
     status = ("feasible" if not failures else "infeasible" if shown.status == "infeasible"
               else "not_converged" if not shown.ok else "infeasible")
-    # the reduced models hold the pivot S fixed; the 6-DOF model at rest says whether it stays
+    # the 6-DOF model at rest (the 12-state linearization, not the NLP graph) re-checks stability
     rest, flags = rest_check({n: shown.value(n) for n in dn.DESIGN_NAMES}, shown.n_sails,
                              model_constants(study))
     units = dict(zip(dn.DESIGN_NAMES, [u for _, u, _ in dn.DESIGN_VARIABLES], strict=True))
@@ -181,6 +182,8 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
             "power_per_bin_W": list(out["power_W"]), "moving_mass_kg": out["mass_kg"],
             "period_s": (list(out["orbit_period_s"]) if spec.periodic else out["period_s"]),
             "power_model": spec.power_model, "mass_centre_height_m": out["mass_centre_m"],
+            "tilt_pivot_height_m": out["pivot_height_m"],
+            "rest_tilt_frequency_rad_s": math.sqrt(max(out["rest_tilt_eigenvalue_rad2_s2"], 0.0)),
             "planform_area_total_m2": out["planform_area_m2"],
             "breakdown_angle_deg": math.degrees(out["breakdown_angle_rad"]),
             "condition_number_home": kappa, "objective": study.objective,

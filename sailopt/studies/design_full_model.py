@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import scipy.linalg
 
 from ..errors import NotConvergedError
 from ..physics import platform as pf
@@ -64,6 +65,31 @@ def rest_stability(d: dict, n_sails: int, k: dm.ModelConstants) -> dict:
     return {"eigenvalues_rad2_s2": lam.tolist(), "stable": bool(lin.stable),
             "growth_rate_per_s": math.sqrt(max(-float(lam.min()), 0.0)),
             "sag_m": float(model.geometry.home_position_m[2] - x_eq[2])}
+
+
+def rest_tilt_mode(d: dict, n_sails: int, k: dm.ModelConstants) -> dict:
+    """The lowest tilt mode in the wind plane of α = 0 from the 12-state model's linearization at
+    rest, numerically (scipy's generalized symmetric eigensolver on the (y, −θ_x) pair of M and
+    K): eigenvalue (rad²/s²), pivot height z_p (m above the upper centroid; the mode moves the
+    centroid by −z_p per radian), inertia about the pivot (kg·m²), and the largest coupling of
+    the pair to the other four directions relative to its own diagonal (0 on a platform whose
+    wind planes are mirror planes), independent of the NLP's closed form."""
+    model = station_model(d, n_sails, k)
+    x_eq = static_equilibrium(model, 0.0, 0.0, 0.0)
+    lin = linearize(model, x_eq, controls_vector(1.0, 0.0))
+    P = np.zeros((6, 2))
+    P[1, 0], P[3, 1] = 1.0, -1.0
+    K = 0.5 * (lin.stiffness + lin.stiffness.T)
+    K2, M2 = P.T @ K @ P, P.T @ lin.mass @ P
+    lam, vec = scipy.linalg.eigh(K2, M2)
+    y, phi = vec[:, 0]
+    pivot = -y / phi
+    mode = np.array([-pivot, 1.0])
+    rest = [0, 2, 4, 5]
+    coupling = float(np.max(np.abs(K[np.ix_([1, 3], rest)]))
+                     / np.min(np.abs(np.diag(K)[[1, 3]])))
+    return {"eigenvalue_rad2_s2": float(lam[0]), "pivot_height_m": float(pivot),
+            "inertia_kg_m2": float(mode @ M2 @ mode), "coupling": coupling}
 
 
 def rest_check(d: dict, n_sails: int, k: dm.ModelConstants) -> tuple[dict, list[str]]:

@@ -1,9 +1,11 @@
 """The certificate's checks of a ``periodic`` design's orbits, without the NLP's graph.
 
-The tilt model's coefficients are rebuilt from the recorded design: the tilt leg rates g from
-:mod:`sailopt.physics.platform`'s numeric Jacobian at home (on the NLP's wind directions for the
-averaged coefficients; the largest |g_i| over every direction exactly, |(g_i(0), g_i(π/2))|), the masses from
-:func:`design_model.mass_properties`. Each orbit is re-simulated from its recorded x(0) over its
+The tilt model's coefficients are rebuilt from the recorded design: the tilt mode (pivot height,
+inertia about the pivot, eigenvalue) from the 12-state model's linearization at rest
+(:func:`design_full_model.rest_tilt_mode`, scipy's eigensolver, not the NLP's closed form); the
+tilt leg rates g about that pivot from :mod:`sailopt.physics.platform`'s numeric Jacobian at
+home (on the NLP's wind directions for the averaged coefficients; the largest |g_i| over every
+direction exactly, |(g_i(0), g_i(π/2))|). Each orbit is re-simulated from its recorded x(0) over its
 recorded period with SciPy's adaptive DOP853 (rtol 1e-10), interval by interval with the
 recorded windage, the electrical energy integrated as a third state. Checked: the orbit closes,
 tilt within β and β_M, spring deflection and leg force within their limits on 32 samples per
@@ -25,6 +27,7 @@ from ..physics import sail as sailmod
 from ..physics.limits import drag_device_power_coefficient_max
 from ..problems import design_model as dm
 from ..problems import design_periodic as dp
+from .design_full_model import rest_tilt_mode
 
 CLOSURE_TOL = 1e-3
 """Largest |x(T) − x(0)| of a closed orbit in units of the state scales (0.1 rad, 0.3 rad/s)."""
@@ -46,15 +49,17 @@ def tilt_terms(d: dict, n_sails: int, n_alpha: int, k: dm.ModelConstants) -> dic
                                           d["platform_height_m"], k.home_yaw_rad)
     D, dd, h, Lm = (d[n] for n in ("outer_diameter_m", "inner_diameter_m", "section_height_m",
                                    "mast_length_m"))
-    m, l_cm, inertia = dm.mass_properties(n_sails, D, dd, h, Lm, k)
-    g = _g_vectors(geom, l_cm, [2 * math.pi * i / n_alpha for i in range(n_alpha)])
+    mode = rest_tilt_mode(d, n_sails, k)
+    pivot = mode["pivot_height_m"]
+    g = _g_vectors(geom, pivot, [2 * math.pi * i / n_alpha for i in range(n_alpha)])
     # g(α) is linear in (cos α, sin α): the exact largest |g_i| over all directions
-    g_0, g_90 = _g_vectors(geom, l_cm, [0.0, 0.5 * math.pi])
+    g_0, g_90 = _g_vectors(geom, pivot, [0.0, 0.5 * math.pi])
     sum_g2 = float(np.mean(np.sum(g**2, axis=1)))
-    return {"inertia": inertia, "K_phi": d["stiffness_N_m"] * sum_g2,
+    return {"inertia": mode["inertia_kg_m2"],
+            "K_phi": mode["eigenvalue_rad2_s2"] * mode["inertia_kg_m2"],
             "c_phi": d["damping_N_s_m"] * sum_g2,
             "friction_moment": k.friction_N * float(np.mean(np.sum(np.abs(g), axis=1))),
-            "arm": Lm - l_cm, "area": n_sails * sailmod.planform_area_m2(D, dd),
+            "arm": Lm - pivot, "area": n_sails * sailmod.planform_area_m2(D, dd),
             "aspect_ratio": sailmod.aspect_ratio(D, dd),
             "beta_m": dm.breakdown_angle_rad(D, dd, h, k.crest_position),
             "g_norm": math.sqrt(sum_g2), "g_max": float(np.max(np.hypot(g_0, g_90))),
