@@ -204,7 +204,7 @@ def test_slsqp_time_limit_is_reported_not_hidden():
               "leg_sampling_margin_m": 0.0,
               "spring_stroke_m": 0.3,
               "condition_number_max": 100, "cost_budget": 5000, "aep_min_J": 0,
-              "mass_max_kg": 1000}
+              "mass_max_kg": 1000, "rest_tilt_eigenvalue_min_rad2_s2": 0.25}
     params = [1.225, 3.5, 0.0, 42.0, 1.35, 0.5]
     nlp = dn.design_nlp(spec)
     x0 = dn.initial_guess(nlp, {}, params, bounds)

@@ -140,7 +140,7 @@ class PeriodicModelConfig(Strict):
     ``degree`` (Radau IIA), the free period's bounds (s), a bound on the tilt rate (rad/s) and
     ``node_margin``: the fraction by which the tilt, spring and leg-force limits are tightened
     at the collocation nodes, so that they also hold between them (``sailopt check`` samples
-    the re-simulated orbit densely)."""
+    the re-simulated orbit densely); ``floquet_radius_max``: every orbit a stable cycle."""
 
     n_intervals: Annotated[int, Field(ge=4, le=200)] = 16
     degree: Annotated[int, Field(ge=1, le=6)] = 3
@@ -148,6 +148,9 @@ class PeriodicModelConfig(Strict):
     period_max_s: Positive = 12.0
     tilt_rate_max_rad_s: Positive = 20.0
     node_margin: Annotated[float, Field(ge=0, le=0.2, allow_inf_nan=False)] = 0.01
+    floquet_radius_max: Annotated[float, Field(gt=0, lt=1, allow_inf_nan=False)] = 0.97
+    """Bound on the Floquet multipliers of every orbit in the NLP (its collocated variational
+    equation); below the certificate's 1 − 1e-3 by a margin for the discretisation error."""
 
     @model_validator(mode="after")
     def _period(self):

@@ -116,7 +116,7 @@ def bench_periodic_design(spec: dn.DesignSpec, params, limits, bounds, design0,
     ``time_factor`` × IPOPT's wall time (then the ratio is a lower bound)."""
     nlp = dn.design_nlp(spec)
     qs = dn.solve_design(dn.qs_spec(spec), params, limits, bounds, design0)
-    x0 = dn.periodic_start(nlp, qs, bounds)
+    x0 = dn.periodic_start(nlp, qs, bounds, params)
     held = dict(bounds) | {n: (float(v), float(v)) for n, v in
                            zip(dn.DESIGN_NAMES, x0[:len(dn.DESIGN_NAMES)], strict=True)}
     start = nlp.solve(params, limits, held, x0)

@@ -345,7 +345,7 @@ def rest_stiffness_matrix(a_m, b_m, height_m, k_N_m, mass_kg, mass_centre_m,
     r, d = (v if sym else ca.DM(v) for v in (r, d))
     L = ca.sqrt(ca.sum1(d * d))
     f = m * GRAVITY_M_S2 * L[0] / (6.0 * H)
-    K = ca.SX.zeros(6, 6) if sym else ca.DM.zeros(6, 6)
+    K = 0.0
     eye = ca.DM.eye(3)
     for i in range(6):
         u = d[:, i] / L[i]

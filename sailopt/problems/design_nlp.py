@@ -90,6 +90,7 @@ class DesignSpec:
     n_intervals: int = 16
     degree: int = 3
     node_margin: float = 0.01
+    floquet_radius: float = 0.97
 
     def __post_init__(self):
         if isinstance(self.n_sails, bool) or not isinstance(self.n_sails, int) or self.n_sails < 1:
@@ -109,6 +110,8 @@ class DesignSpec:
         if self.power_model not in POWER_MODELS:
             raise ValueError(f"power_model must be one of {POWER_MODELS}, got "
                              f"{self.power_model!r}")
+        if not 0.0 < self.floquet_radius < 1.0:
+            raise ValueError(f"floquet_radius must lie in (0, 1), got {self.floquet_radius!r}")
         if not 0.0 <= self.node_margin < 0.5:
             raise ValueError(f"node_margin must lie in [0, 0.5), got {self.node_margin!r}")
         for name, low in (("n_intervals", 4), ("degree", 1)):
@@ -501,10 +504,11 @@ class DesignNLP:
         return lo, hi
 
     def default_bounds(self) -> dict[str, tuple[float, float]]:
-        """Bounds a caller may leave out: the cylinder lengths (the leg rows bound them) and the
-        periodic windage schedule [u_min (vented), 1]."""
+        """Bounds a caller may leave out: the cylinder lengths (the leg rows bound them), the
+        periodic windage schedule [u_min (vented), 1] and the variational matrix Ψ (±1000)."""
         return {"leg_length_closed_m": (0.0, 1e3), "leg_length_open_m": (0.0, 1e3),
-                "windage_schedule": (self.spec.constants.vented_windage, 1.0)}
+                "windage_schedule": (self.spec.constants.vented_windage, 1.0)} | {
+                    f"monodromy_{rc}": (-1e3, 1e3) for rc in ("00", "10", "01", "11")}
 
     def x_bounds(self, bounds: dict[str, tuple[float, float]]) -> tuple[np.ndarray, np.ndarray]:
         """Physical bounds per variable name; bin variables by their base name for all bins (the
@@ -638,21 +642,44 @@ def initial_guess(nlp: DesignNLP, design0: dict, params, bounds, limits=None) ->
         x[len(DESIGN_NAMES) + 2::3] = outs["preload_target_m"]
         return x
     _, outs = nlp.evaluate(x, params)
-    terms = {"inertia": outs["inertia_kg_m2"], "K_phi": outs["tilt_stiffness_Nm_rad"],
-             "c_phi": outs["tilt_damping_Nms_rad"], "friction_moment": outs["tilt_friction_Nm"],
-             "arm": outs["arm_m"], "area": outs["planform_area_m2"],
-             "aspect_ratio": outs["aspect_ratio"], "beta_m": beta_m, "rho": float(params[0]),
-             "g_norm": outs["leg_rate_norm_m_rad"]}
+    terms = _numeric_tilt_terms(outs, beta_m) | {"rho": float(params[0])}
     for j, sl in enumerate(slices):
         x[sl] = dp.initial_bin_block(terms, float(outs["wind_at_sail_m_s"][j]),
                                      min(beta_m, spec.tilt_limit_rad), bounds["period_s"],
                                      (nlp.default_bounds() | bounds)["windage_schedule"],
                                      spec.n_intervals, spec.degree,
                                      spec.constants)
+    fill_bin_terms(nlp, x, params)
     return x
 
 
-def periodic_start(nlp: DesignNLP, qs: DesignSolution, bounds: dict) -> np.ndarray:
+def _numeric_tilt_terms(outs: dict, beta_m: float) -> dict:
+    return {"inertia": outs["inertia_kg_m2"], "K_phi": outs["tilt_stiffness_Nm_rad"],
+            "c_phi": outs["tilt_damping_Nms_rad"], "friction_moment": outs["tilt_friction_Nm"],
+            "arm": outs["arm_m"], "area": outs["planform_area_m2"],
+            "aspect_ratio": outs["aspect_ratio"], "beta_m": beta_m,
+            "g_norm": outs["leg_rate_norm_m_rad"]}
+
+
+def fill_bin_terms(nlp: DesignNLP, x: np.ndarray, params) -> None:
+    """Set every bin's Ψ nodes of a periodic x (in place) to the collocated variational
+    equation along its orbit (:func:`design_periodic.monodromy_nodes`)."""
+    spec = nlp.spec
+    N, K = spec.n_intervals, spec.degree
+    _, outs = nlp.evaluate(x, params)
+    terms = _numeric_tilt_terms(outs, float(outs["breakdown_angle_rad"]))
+    for j, sl in enumerate(bin_slices(spec)):
+        block = x[sl]
+        T, _, Z, U, _ = dp.bin_parts(block, N, K)
+        q = dp.tilt_parameters(terms, float(outs["wind_at_sail_m_s"][j]),
+                               -float(block[1]) / terms["g_norm"], float(params[0]),
+                               spec.constants)
+        psi, _ = dp.monodromy_nodes(Z, U, T, q, N, K, spec.constants)
+        dp.set_monodromy(block, psi, N, K)
+        x[sl] = block
+
+
+def periodic_start(nlp: DesignNLP, qs: DesignSolution, bounds: dict, params) -> np.ndarray:
     """Physical x0 of the periodic NLP from a quasi-static optimum: its design, and per bin the
     orbit of its cycle (:func:`design_periodic.bin_block_from_cycle`)."""
     spec = nlp.spec
@@ -664,6 +691,7 @@ def periodic_start(nlp: DesignNLP, qs: DesignSolution, bounds: dict) -> np.ndarr
         x[sl] = dp.bin_block_from_cycle(period, beta, u, s,
                                         (nlp.default_bounds() | bounds)["windage_schedule"],
                                         spec.n_intervals, spec.degree)
+    fill_bin_terms(nlp, x, params)
     return x
 
 
@@ -684,7 +712,7 @@ def _solve_periodic(spec, params, limits, bounds, design0, stages) -> DesignSolu
         final = nlp.solve(params, limits, bounds, x0)
         stages.append(("cold start", final))
         return final
-    x0 = periodic_start(nlp, qs, bounds)
+    x0 = periodic_start(nlp, qs, bounds, params)
     held = dict(bounds) | {n: (float(v), float(v)) for n, v in
                            zip(DESIGN_NAMES, x0[:len(DESIGN_NAMES)], strict=True)}
     orbits = nlp.solve(params, limits, held, x0)

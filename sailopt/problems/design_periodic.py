@@ -146,13 +146,105 @@ def tilt_parameters(terms: dict, wind_at_sail_m_s, neutral_tilt_rad, rho, k: dm.
 
 def bin_layout(n_intervals: int, degree: int) -> list[tuple[str, str, float]]:
     """(name, unit, scale) of one bin's variables: period, preload, node states (node-major:
-    φ then φ̇ of node 0, ...), windage per interval."""
+    φ then φ̇ of node 0, ...), windage per interval, then the scaled variational matrix Ψ at
+    every node (node-major, column-major Ψ₀₀, Ψ₁₀, Ψ₀₁, Ψ₁₁; :func:`variational_rhs`)."""
     rows = [("period_s", "s", 1.0), ("preload_m", "m", 0.05)]
-    for i in range(n_intervals * (degree + 1)):
+    n_nodes = n_intervals * (degree + 1)
+    for i in range(n_nodes):
         rows += [(f"n{i}_{name}", unit, sc) for name, unit, sc in
                  zip(TILT_STATE_NAMES, ("rad", "rad/s"), TILT_STATE_SCALE, strict=True)]
     rows += [(f"k{i}_windage_schedule", "-", 1.0) for i in range(n_intervals)]
+    rows += [(f"n{i}_monodromy_{rc}", "-", 1.0) for i in range(n_nodes)
+             for rc in ("00", "10", "01", "11")]
     return rows
+
+
+
+def _ends(n_intervals: int, degree: int):
+    n = n_intervals * (degree + 1)
+    z_end = 2 + 2 * n
+    u_end = z_end + n_intervals
+    return n, z_end, u_end
+
+
+def bin_parts(w, n_intervals: int, degree: int):
+    """(T, s, Z 2×n_nodes, U 1×N, Ψ 4×n_nodes) of one bin's variables (numpy or CasADi)."""
+    n, z_end, u_end = _ends(n_intervals, degree)
+    if bk.is_symbolic(w):
+        return (w[0], w[1], ca.reshape(w[2:z_end], 2, n),
+                ca.reshape(w[z_end:u_end], 1, n_intervals), ca.reshape(w[u_end:], 4, n))
+    w = np.asarray(w, dtype=float)
+    return (float(w[0]), float(w[1]), w[2:z_end].reshape(n, 2).T, w[z_end:u_end][None, :],
+            w[u_end:].reshape(n, 4).T)
+
+
+def set_monodromy(block: np.ndarray, psi: np.ndarray, n_intervals: int, degree: int) -> None:
+    """Write Ψ (4 × n_nodes) into a numeric bin block (in place)."""
+    block[_ends(n_intervals, degree)[2]:] = np.asarray(psi).T.ravel()
+
+
+_SCALE = np.asarray(TILT_STATE_SCALE)
+
+
+def variational_rhs(xa, windage, q, k: dm.ModelConstants):
+    """[ẋ; vec(Ψ̇)] of the tilt model with its variational equation in scaled coordinates:
+    Ψ̇ = S⁻¹ A S Ψ, A = ∂f/∂x, S = diag(:data:`TILT_STATE_SCALE`), Ψ(0) = I; Ψ(T) = S⁻¹ Φ(T) S
+    has the Floquet multipliers of the monodromy Φ(T). ``xa`` = [φ, φ̇, vec(Ψ)] (symbolic)."""
+    x = xa[:2]
+    f = tilt_rhs(x, windage, q, k)
+    A = ca.jacobian(f, x) * ca.DM(np.outer(1.0 / _SCALE, _SCALE))
+    return ca.vertcat(f, ca.vec(ca.mtimes(A, ca.reshape(xa[2:], 2, 2))))
+
+
+def variational_functions(k: dm.ModelConstants) -> dict[str, ca.Function]:
+    """The augmented system's rhs and power as :func:`collocation_residuals` wants them."""
+    xa, u = ca.SX.sym("xa", 6), ca.SX.sym("u", 1)
+    q, d, t = ca.SX.sym("q", len(TILT_PARAMETERS)), ca.SX.sym("d", 0), ca.SX.sym("t")
+    return {"rhs": ca.Function("rhs", [xa, u, q, d, t], [variational_rhs(xa, u[0], q, k)]),
+            "power": ca.Function("power", [xa, u, q, d, t], [electrical_power_W(xa, q)])}
+
+
+def jury_rows(Psi_T, radius: float):
+    """Rows ≤ 0 ⇔ both eigenvalues of the real 2×2 Ψ(T) lie in the disc of ``radius`` (Jury:
+    det ≤ ρ² and |tr| ≤ ρ + det/ρ), times ρ: [det − ρ², ρ tr − ρ² − det, −ρ tr − ρ² − det]."""
+    det = Psi_T[0] * Psi_T[3] - Psi_T[1] * Psi_T[2]
+    tr = Psi_T[0] + Psi_T[3]
+    r2 = radius * radius
+    return ca.vertcat(det - r2, radius * tr - r2 - det, -radius * tr - r2 - det)
+
+
+def monodromy_nodes(Z, U, T: float, q, n_intervals: int, degree: int,
+                    k: dm.ModelConstants) -> np.ndarray:
+    """Ψ at every node (4 × n_nodes, column-major vec) of the collocated variational equation
+    along the numeric orbit (Z, U): per interval the K collocation equations are linear in Ψ,
+    solved exactly, so a start carries a consistent Ψ and the NLP's Ψ(T) can be re-derived."""
+    tau = list(ca.collocation_points(degree, "radau"))
+    C, D, _ = (np.asarray(m) for m in ca.collocation_coeff(tau))
+    x, uu = ca.SX.sym("x", 2), ca.SX.sym("u", 1)
+    qs = ca.SX.sym("q", len(TILT_PARAMETERS))
+    A_fn = ca.Function("A", [x, uu, qs], [ca.jacobian(tilt_rhs(x, uu[0], qs, k), x)
+                                          * ca.DM(np.outer(1.0 / _SCALE, _SCALE))])
+    h = T / n_intervals
+    K1 = degree + 1
+    out = np.zeros((4, n_intervals * K1))
+    Psi0 = np.eye(2)
+    for i in range(n_intervals):
+        cols = range(i * K1, (i + 1) * K1)
+        A = [np.asarray(A_fn(Z[:, c], U[0, i], q)) for c in cols]
+        # Σ_j C[j, r] Ψ_j = h A_r Ψ_r, r = 1..K (C's column r−1), Ψ_0 given
+        M = np.zeros((2 * degree, 2 * degree))
+        rhs = np.zeros((2 * degree, 2))
+        for r in range(degree):
+            rhs[2 * r:2 * r + 2] = -C[0, r] * Psi0
+            for j in range(1, K1):
+                M[2 * r:2 * r + 2, 2 * (j - 1):2 * j] += C[j, r] * np.eye(2)
+            M[2 * r:2 * r + 2, 2 * r:2 * r + 2] -= h * A[r + 1]
+        sol = np.linalg.solve(M, rhs)
+        nodes = [Psi0] + [sol[2 * r:2 * r + 2] for r in range(degree)]
+        for j, c in enumerate(cols):
+            out[:, c] = nodes[j].ravel(order="F")
+        Psi0 = sum(float(np.ravel(D)[j]) * nodes[j] for j in range(K1))
+    return out, Psi0
 
 
 def node_times_s(period_s, n_intervals: int, degree: int, scheme: str = "radau"):
@@ -167,29 +259,35 @@ def periodic_bins(spec, terms: dict, xb: list, rho, rows, k: dm.ModelConstants):
     :func:`bin_layout`); ``terms`` the station terms (also G, g_norm, kk, c, F_qs, F_des, the
     wind at the sail per bin). Returns (power list, outputs dict of per-bin lists)."""
     N, K = spec.n_intervals, spec.degree
-    dyn = tilt_cycle_dynamics(k)
-    fn = dyn.functions()
+    fn = variational_functions(k)
     tau = np.asarray(ca.collocation_points(K, "radau"))
-    n_nodes = N * (K + 1)
-    G, g_norm, kk, c = terms["G"], terms["g_norm"], terms["kk"], terms["c"]
+    G, kk, c = terms["G"], terms["kk"], terms["c"]
     headroom = terms["F_des"] - terms["F_qs"]
     cd_limit = dm.ring_wing_coefficients(spec.tilt_limit_rad, terms["aspect_ratio"],
                                          terms["beta_m"], k)[1]
     powers, outs = [], {key: [] for key in ("power_W", "drag_bound_W", "drag_coefficient_max",
-                                            "orbit_period_s", "neutral_tilt_rad")}
+                                            "orbit_period_s", "neutral_tilt_rad",
+                                            "floquet_radius")}
     for j, v in enumerate(spec.bin_speeds_m_s):
-        w = xb[j]
-        T, s = w[0], w[1]
-        Z = ca.reshape(w[2:2 + 2 * n_nodes], 2, n_nodes)
-        U = ca.reshape(w[2 + 2 * n_nodes:], 1, N)
+        T, s, Z, U, Psi = bin_parts(xb[j], N, K)
         v_sail = terms["wind_at_sail"][j]
-        neutral = -s / g_norm
+        neutral = -s / terms["g_norm"]
         q = ca.vertcat(*tilt_parameters(terms, v_sail, neutral, rho, k))
         colloc, continuity, mean_power = collocation_residuals(
-            fn, T, Z, U, q, ca.SX(0, 1), tau, TILT_STATE_SCALE)
+            fn, T, ca.vertcat(Z, Psi), U, q, type(Z)(0, 1), tau, (*TILT_STATE_SCALE, 1, 1, 1, 1))
         tag = f"bin {v:g} m/s"
-        rows.add(f"{tag}: collocation", ca.vec(colloc), 0.0, 0.0, "-", 1.0)
-        rows.add(f"{tag}: continuity and periodicity", ca.vec(continuity), 0.0, 0.0, "-", 1.0)
+        rows.add(f"{tag}: collocation", ca.vec(colloc[:2, :]), 0.0, 0.0, "-", 1.0)
+        rows.add(f"{tag}: continuity and periodicity", ca.vec(continuity[:2, :]), 0.0, 0.0,
+                 "-", 1.0)
+        # the variational equation: Ψ(0) = I, continuous, not periodic; Ψ(T) is the monodromy
+        rows.add(f"{tag}: variational equation (collocation)", ca.vec(colloc[2:, :]), 0.0, 0.0,
+                 "-", 1.0)
+        rows.add(f"{tag}: variational equation (continuity, identity at cycle start)",
+                 ca.vertcat(ca.vec(continuity[2:, :N - 1]), Psi[:, 0] - ca.DM([1, 0, 0, 1])),
+                 0.0, 0.0, "-", 1.0)
+        psi_T = continuity[2:, N - 1] + Psi[:, 0]
+        rows.add(f"{tag}: Floquet multipliers within radius {spec.floquet_radius:g} (Jury)",
+                 jury_rows(psi_T, spec.floquet_radius), -ca.inf, 0.0, "-", 1.0)
         rows.add(f"{tag}: phase, tilt rate zero at cycle start", Z[1, 0], 0.0, 0.0, "rad/s",
                  0.1)
         phi, rate = Z[0, :].T, Z[1, :].T
@@ -215,7 +313,14 @@ def periodic_bins(spec, terms: dict, xb: list, rho, rows, k: dm.ModelConstants):
         rows.add(f"{tag}: cycle power within drag-device bound", mean_power - bound, -ca.inf,
                  0.0, "W", 10.0)
         powers.append(mean_power)
+        det = psi_T[0] * psi_T[3] - psi_T[1] * psi_T[2]
+        half_tr = 0.5 * (psi_T[0] + psi_T[3])
+        disc = half_tr**2 - det
+        # spectral radius of the 2×2: complex pair √det, real pair |tr|/2 + √disc
+        radius = ca.if_else(disc < 0, ca.sqrt(ca.fabs(det)),
+                            ca.fabs(half_tr) + ca.sqrt(ca.fmax(disc, 0)))
         for key, val in (("power_W", mean_power), ("drag_bound_W", bound),
+                         ("floquet_radius", radius),
                          ("drag_coefficient_max", cd_limit), ("orbit_period_s", T),
                          ("neutral_tilt_rad", neutral)):
             outs[key].append(val)
@@ -236,7 +341,7 @@ def bin_block_from_cycle(period_s: float, amplitude_rad: float, windage: float,
     mid = period_s * (np.arange(n_intervals) + 0.5) / n_intervals
     top = float(np.clip(windage, u_lo, u_hi))
     U = u_lo + (top - u_lo) * 0.5 * (1.0 + np.sin(om * mid))
-    return np.concatenate([[period_s, preload_m], Z.ravel(), U])
+    return np.concatenate([[period_s, preload_m], Z.ravel(), U, _identity_nodes(t.size)])
 
 
 def initial_bin_block(terms_num: dict, v_sail: float, tilt_cap_rad: float, T_bounds,
@@ -257,4 +362,9 @@ def initial_bin_block(terms_num: dict, v_sail: float, tilt_cap_rad: float, T_bou
     mid = T * (np.arange(n_intervals) + 0.5) / n_intervals
     U = np.where(np.sin(om * mid) > 0, u_hi, u_lo)
     s = -neutral * float(terms_num["g_norm"])
-    return np.concatenate([[T, s], Z.ravel(), U])
+    return np.concatenate([[T, s], Z.ravel(), U, _identity_nodes(t.size)])
+
+
+def _identity_nodes(n_nodes: int) -> np.ndarray:
+    """Ψ = I at every node: a placeholder that :func:`monodromy_nodes` replaces."""
+    return np.tile([1.0, 0.0, 0.0, 1.0], n_nodes)

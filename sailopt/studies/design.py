@@ -53,7 +53,8 @@ def problem_inputs(study: DesignStudy):
                            constants=k, max_iterations=study.max_iterations,
                            power_model=study.power_model,
                            n_intervals=study.periodic.n_intervals, degree=study.periodic.degree,
-                           node_margin=study.periodic.node_margin)
+                           node_margin=study.periodic.node_margin,
+                           floquet_radius=study.periodic.floquet_radius_max)
              for n in sorted(set(study.n_sails))]
     if site.wind.distribution == "rayleigh":
         dist = (site.wind.mean_m_s, 0.0)

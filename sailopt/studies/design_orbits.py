@@ -16,20 +16,20 @@ _NODE = re.compile(r"(, (?:node|interval) \d+| \[\d+\])")
 
 def orbits(sol: dn.DesignSolution, spec: dn.DesignSpec) -> list[dict]:
     """Per bin: period (s), preload (m), neutral tilt (rad), node times (s) and states (tilt rad,
-    rate rad/s), windage per interval (-), cycle-mean electrical power (W) as the NLP found them
+    rate rad/s), windage per interval (-), the spectral radius of the NLP's collocated monodromy
+    (-), cycle-mean electrical power (W) as the NLP found them
     (enough for ``sailopt check`` to re-simulate each orbit)."""
     N, K = spec.n_intervals, spec.degree
     out = []
     for j, sl in enumerate(dn.bin_slices(spec)):
-        w = sol.x[sl]
-        T = float(w[0])
-        Z = w[2:2 + 2 * N * (K + 1)].reshape(-1, 2)
+        T, s, Z, U, _ = dp.bin_parts(sol.x[sl], N, K)
         out.append({"wind_speed_m_s": float(spec.bin_speeds_m_s[j]), "period_s": T,
-                    "preload_m": float(w[1]),
+                    "preload_m": s,
                     "neutral_tilt_rad": float(sol.outputs["neutral_tilt_rad"][j]),
                     "node_time_s": dp.node_times_s(T, N, K).tolist(),
-                    "tilt_rad": Z[:, 0].tolist(), "tilt_rate_rad_s": Z[:, 1].tolist(),
-                    "windage": w[2 + 2 * N * (K + 1):].tolist(),
+                    "tilt_rad": Z[0].tolist(), "tilt_rate_rad_s": Z[1].tolist(),
+                    "windage": U[0].tolist(),
+                    "floquet_radius_nlp": float(sol.outputs["floquet_radius"][j]),
                     "mean_power_W": float(sol.outputs["power_W"][j])})
     return out
 
