@@ -15,6 +15,7 @@ from sailopt.cli import main
 from sailopt.physics import platform as pf
 from sailopt.problems import design_model as dm
 from sailopt.problems import design_periodic as dp
+from sailopt.problems.periodic import collocation_residuals
 from sailopt.studies import orbit_check
 
 K = dm.ModelConstants()
@@ -269,3 +270,44 @@ def test_rest_stability_of_the_6dof_model():
     assert not soft["stable"] and lam[0] < 0
     assert lam[0] == pytest.approx(lam[1], rel=1e-9)
     assert soft["growth_rate_per_s"] == pytest.approx(math.sqrt(-lam[0]), rel=1e-12)
+
+
+@pytest.mark.parametrize("radius", [0.5, 0.97])
+def test_jury_rows_are_the_spectral_radius_test(radius):
+    """Jury's criterion for a real 2×2: both eigenvalues in the disc of radius ρ ⇔ det ≤ ρ² and
+    |tr| ≤ ρ + det/ρ; the rows hold exactly when the spectral radius (numpy) is ≤ ρ, for real
+    pairs, complex pairs and shears."""
+    rng = np.random.default_rng(7)
+    for _ in range(400):
+        M = rng.normal(scale=0.8, size=(2, 2))
+        rho = float(np.max(np.abs(np.linalg.eigvals(M))))
+        if abs(rho - radius) < 1e-6:
+            continue
+        rows = np.asarray(dp.jury_rows(ca.DM(M.ravel(order="F")), radius)).ravel()
+        assert bool(np.all(rows <= 0.0)) == (rho <= radius), (M, rho)
+
+
+def test_monodromy_nodes_satisfy_the_collocated_variational_rows():
+    """monodromy_nodes solves the variational equation's collocation exactly (it is linear in Ψ
+    once the orbit is given): its Ψ nodes make the NLP's own variational collocation and
+    continuity rows vanish (1e-10), and its Ψ(T) is the end of the last interval. (The NLP's
+    Ψ(T) against a DOP853 re-simulation is a certificate check on every shipped orbit.)"""
+    k = dm.ModelConstants()
+    q = [5e4, 6e4, 3e3, 20.0, 12.0, 60.0, 3.0, 0.17, 1.225, 8.0, -0.02, 0.9]
+    N, K = 16, 3
+    T = 2 * math.pi * math.sqrt(q[0] / q[1])
+    t = dp.node_times_s(T, N, K)
+    Z = np.vstack([0.05 * np.cos(2 * math.pi * t / T), -0.05 * 2 * math.pi / T
+                   * np.sin(2 * math.pi * t / T)])
+    U = np.full((1, N), 0.5)
+    psi, psi_T = dp.monodromy_nodes(Z, U, T, q, N, K, k)
+    fn = dp.variational_functions(k)
+    tau = np.asarray(ca.collocation_points(K, "radau"))
+    colloc, cont, _ = collocation_residuals(fn, T, ca.DM(np.vstack([Z, psi])), ca.DM(U),
+                                            ca.DM(q), ca.DM(0, 1), tau,
+                                            (*dp.TILT_STATE_SCALE, 1, 1, 1, 1))
+    assert np.max(np.abs(np.asarray(colloc)[2:])) < 1e-10
+    assert np.max(np.abs(np.asarray(cont)[2:, :N - 1])) < 1e-10
+    # the last continuity column holds Ψ_end − Ψ(0): Ψ_end is the returned monodromy
+    assert np.allclose(np.asarray(cont)[2:, N - 1] + psi[:, 0], psi_T.ravel(order="F"),
+                       atol=1e-12)

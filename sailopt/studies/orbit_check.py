@@ -35,6 +35,10 @@ POWER_REL_TOL = 1e-2
 """Re-simulated cycle power against the NLP's: relative tolerance (plus 1e-4 W absolute)."""
 FLOQUET_MAX = 1.0 - 1e-3
 """Largest admissible |μ|: the central-difference monodromy carries errors of ≈ 1e-4."""
+FLOQUET_AGREEMENT = 0.02
+"""|ρ_NLP − ρ| allowed between the NLP's collocated monodromy and the re-simulated one: the
+NLP bounds its own ρ by ``periodic.floquet_radius_max`` (0.97 by default), this margin below
+the certificate's limit."""
 SAMPLES_PER_INTERVAL = 32
 
 
@@ -141,6 +145,10 @@ def check_orbit(orbit: dict, terms: dict, limits: dict, k: dm.ModelConstants,
          power_err <= POWER_REL_TOL * abs(recorded) + 1e-4),
         (f"{tag}: largest Floquet multiplier |μ| (stable cycle)", mu, FLOQUET_MAX, "-",
          mu < FLOQUET_MAX),
+        *([] if orbit.get("floquet_radius_nlp") is None else [
+            (f"{tag}: NLP's collocated Floquet radius matches the re-simulated one",
+             abs(float(orbit["floquet_radius_nlp"]) - mu), FLOQUET_AGREEMENT, "-",
+             abs(float(orbit["floquet_radius_nlp"]) - mu) <= FLOQUET_AGREEMENT)]),
         (f"{tag}: power within drag-device bound, C_D at its incidence {math.degrees(theta):.3g}°",
          power, bound, "W", power <= bound),
     ]
