@@ -176,3 +176,22 @@ def test_monotone_in_leg_stiffness_and_mass_centre_height():
         lam_l = [dm.lowest_tilt_mode(rest_K(2.0, k, l_cm=lc), M, lc, I_CM).eigenvalue_rad2_s2
                  for lc in ls]
         assert np.all(np.diff(lam_l) < 0)
+
+
+def test_mixed_symbolic_and_float_inputs_agree():
+    """One physics function on floats and symbols alike: a symbolic k (or a) with the other
+    inputs floats gives the float call's K exactly."""
+    ref = dm.rest_stiffness_matrix(2.0, 1.0, 2.0, 1e6, 400.0, 9.0)
+    for i, value in ((3, 1e6), (0, 2.0)):
+        s = ca.SX.sym("s")
+        args = [2.0, 1.0, 2.0, 1e6, 400.0, 9.0]
+        args[i] = s
+        fn = ca.Function("K", [s], [dm.rest_stiffness_matrix(*args)])
+        assert np.max(np.abs(np.asarray(fn(value)) - ref)) <= 1e-12 * np.max(np.abs(ref))
+
+
+def test_other_home_yaw_rejected():
+    """The closed form needs congruent legs and three mirror planes: other yaws are refused
+    with the field named, not silently wrong."""
+    with pytest.raises(ValueError, match="home_yaw_rad"):
+        dm.rest_stiffness_matrix(2.0, 1.0, 2.0, 1e6, 400.0, 9.0, home_yaw_rad=0.5)

@@ -336,13 +336,16 @@ def rest_stiffness_matrix(a_m, b_m, height_m, k_N_m, mass_kg, mass_centre_m,
     springs pre-compressed by f/k: the same K). K positive definite ⇔ the rest pose is stable
     (Lagrange–Dirichlet). Floats or CasADi symbols; the 12-state model's linearization is the
     test oracle."""
+    if abs(float(home_yaw_rad) - DEFAULT_HOME_YAW_RAD) > 1e-12:
+        raise ValueError(f"home_yaw_rad must be π/3, the octahedral platform with three mirror "
+                         f"planes and congruent legs, got {home_yaw_rad!r}")
     sym = bk.is_symbolic(a_m, b_m, height_m, k_N_m, mass_kg, mass_centre_m)
     cast = (lambda v: v) if sym else float
     a, b, H, kk, m, l_cm = (cast(v) for v in (a_m, b_m, height_m, k_N_m, mass_kg,
                                                mass_centre_m))
-    r, d = leg_vectors_m(a, b, ca.vertcat(0.0, 0.0, H) if sym else [0.0, 0.0, H], np.eye(3),
-                         home_yaw_rad)
-    r, d = (v if sym else ca.DM(v) for v in (r, d))
+    home = ca.vertcat(0.0, 0.0, H) if bk.is_symbolic(H) else [0.0, 0.0, float(H)]
+    r, d = leg_vectors_m(a, b, home, np.eye(3), home_yaw_rad)
+    r, d = (v if bk.is_symbolic(v) else ca.DM(np.asarray(v, dtype=float)) for v in (r, d))
     L = ca.sqrt(ca.sum1(d * d))
     f = m * GRAVITY_M_S2 * L[0] / (6.0 * H)
     K = 0.0
