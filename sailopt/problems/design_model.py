@@ -64,7 +64,7 @@ from sailopt.physics.aero import FLAT_PLATE_NORMAL_DRAG, helmbold_lift_slope_per
 from sailopt.physics.body import GRAVITY_M_S2
 from sailopt.physics.limits import drag_device_power_coefficient_max
 from sailopt.physics.platform import DEFAULT_HOME_YAW_RAD, DEFAULT_LEGS
-from sailopt.physics.rotations import rot_z
+from sailopt.physics.rotations import rot_z, skew
 
 GAUSS_NODES, GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(6)
 _SPEED_EPS_M_S = 1e-3  # smoothing of |V − v̄| (m/s): the signed dynamic pressure stays C^∞
@@ -319,11 +319,6 @@ def trimmed_windage(result: CycleResult, windage, vented_windage) -> float:
 
 # --- the station at rest: 6×6 stiffness and its lowest tilt mode ------------------------------
 
-def _skew(v):
-    return ca.vertcat(ca.horzcat(0, -v[2], v[1]), ca.horzcat(v[2], 0, -v[0]),
-                      ca.horzcat(-v[1], v[0], 0))
-
-
 def rest_stiffness_matrix(a_m, b_m, height_m, k_N_m, mass_kg, mass_centre_m,
                           home_yaw_rad=DEFAULT_HOME_YAW_RAD):
     """K (6×6; N/m, N/rad, N·m/rad) of the station at rest in still air about its home pose, for
@@ -355,7 +350,7 @@ def rest_stiffness_matrix(a_m, b_m, height_m, k_N_m, mass_kg, mass_centre_m,
         ri = r[:, i]
         row = ca.vertcat(u, ca.cross(ri, u))
         Q = (eye - ca.mtimes(u, u.T)) / L[i]
-        Sr, Su = _skew(ri), _skew(u)
+        Sr, Su = (m if bk.is_symbolic(m) else ca.DM(m) for m in (skew(ri), skew(u)))
         geo = ca.vertcat(ca.horzcat(Q, -ca.mtimes(Q, Sr)),
                          ca.horzcat(ca.mtimes(Sr, Q),
                                     ca.mtimes(Su, Sr) - ca.mtimes(ca.mtimes(Sr, Q), Sr)))
