@@ -218,12 +218,6 @@ def tilt_leg_rates(J, pivot_height_m, alpha_rad: float):
     return np.asarray(J) @ np.concatenate([pivot_height_m * v, e])
 
 
-def tilt_stiffness_Nm_rad(k_N_m, sum_g2_m2, mass_kg, mass_centre_m, pivot_height_m):
-    """K_φ = k Σ g_i² − m g (L_cm − z_S) (N·m/rad): legs (k, N/m) minus the gravity term of a pivot
-    below the mass centre (zero for the seeds' pivot at the mass centre)."""
-    return k_N_m * sum_g2_m2 - mass_kg * GRAVITY_M_S2 * (mass_centre_m - pivot_height_m)
-
-
 def homogenized_condition_proxy(J, characteristic_length_m):
     """κ_F = ‖J_h‖_F ‖J_h⁻¹‖_F of J_h = [J_v, J_ω/L_c] (-): smooth and ≥ κ₂ = σ_max/σ_min, so
     κ_F ≤ κ_max guarantees κ₂ ≤ κ_max (Gosselin & Angeles 1991 for J_h)."""

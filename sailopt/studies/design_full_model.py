@@ -1,14 +1,14 @@
-"""The full 6-DOF model of a design's station at rest: does the reduced models' fixed pivot hold?
+"""The full 6-DOF model of a design's station at rest: the independent check of the design NLP's
+tilt mode and rest-stability rows.
 
-Both design power models swing the body about its mass centre S, where gravity has no moment.
-The six compliant legs do not hold S in place: the 12-state Newton–Euler model
-(:mod:`sailopt.physics.dynamics`) also lets the body translate, and the weight then acts as on an
-inverted pendulum, while the compressed legs add their geometric stiffness (Griffis & Duffy).
+The design NLP swings the body about the pivot of its lowest tilt mode and requires the rest
+pose stable, both from a closed form (:func:`sailopt.problems.design_model.lowest_tilt_mode`).
 Here the design is rebuilt as a :class:`~sailopt.physics.dynamics.StationModel` whose springs
 carry the weight at home (free lengths offset by f_i/k: the constant-force support that the
-design models assume), and :func:`sailopt.problems.linearize.linearize` gives the eigenvalues of
-M⁻¹K at the static equilibrium in still air. A negative eigenvalue is an unstable direction:
-the design would fall over, whatever its reduced-model orbits say.
+design models assume), and :func:`sailopt.problems.linearize.linearize` gives M and K of the
+12-state Newton–Euler model at the static equilibrium in still air: the eigenvalues of M⁻¹K
+(a negative one is an unstable direction: the design would fall over) and, with scipy's
+eigensolver, the tilt mode itself.
 """
 
 from __future__ import annotations
@@ -106,5 +106,4 @@ def rest_check(d: dict, n_sails: int, k: dm.ModelConstants) -> tuple[dict, list[
         return rest, [f"the 6-DOF model at rest could not be evaluated ({rest['error']})"]
     return rest, [f"the 6-DOF model at rest is UNSTABLE (growth rate "
                   f"{rest['growth_rate_per_s']:.3g} 1/s): the weight on the soft legs tips the "
-                  "body over, which the reduced models' fixed pivot S hides; this design is not "
-                  "buildable as it stands"]
+                  "body over; this design is not buildable as it stands"]
