@@ -649,7 +649,7 @@ def initial_guess(nlp: DesignNLP, design0: dict, params, bounds, limits=None) ->
                                      (nlp.default_bounds() | bounds)["windage_schedule"],
                                      spec.n_intervals, spec.degree,
                                      spec.constants)
-    fill_bin_terms(nlp, x, params)
+    fill_monodromy(nlp, x, params)
     return x
 
 
@@ -661,7 +661,7 @@ def _numeric_tilt_terms(outs: dict, beta_m: float) -> dict:
             "g_norm": outs["leg_rate_norm_m_rad"]}
 
 
-def fill_bin_terms(nlp: DesignNLP, x: np.ndarray, params) -> None:
+def fill_monodromy(nlp: DesignNLP, x: np.ndarray, params) -> None:
     """Set every bin's Ψ nodes of a periodic x (in place) to the collocated variational
     equation along its orbit (:func:`design_periodic.monodromy_nodes`)."""
     spec = nlp.spec
@@ -691,7 +691,7 @@ def periodic_start(nlp: DesignNLP, qs: DesignSolution, bounds: dict, params) -> 
         x[sl] = dp.bin_block_from_cycle(period, beta, u, s,
                                         (nlp.default_bounds() | bounds)["windage_schedule"],
                                         spec.n_intervals, spec.degree)
-    fill_bin_terms(nlp, x, params)
+    fill_monodromy(nlp, x, params)
     return x
 
 

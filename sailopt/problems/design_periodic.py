@@ -186,14 +186,19 @@ def set_monodromy(block: np.ndarray, psi: np.ndarray, n_intervals: int, degree: 
 _SCALE = np.asarray(TILT_STATE_SCALE)
 
 
+def scaled_jacobian(f, x):
+    """S⁻¹ A S with A = ∂f/∂x (f the symbolic :func:`tilt_rhs` at x), S = diag of the state
+    scales: the variational equation's matrix in scaled coordinates."""
+    return ca.jacobian(f, x) * ca.DM(np.outer(1.0 / _SCALE, _SCALE))
+
+
 def variational_rhs(xa, windage, q, k: dm.ModelConstants):
     """[ẋ; vec(Ψ̇)] of the tilt model with its variational equation in scaled coordinates:
     Ψ̇ = S⁻¹ A S Ψ, A = ∂f/∂x, S = diag(:data:`TILT_STATE_SCALE`), Ψ(0) = I; Ψ(T) = S⁻¹ Φ(T) S
     has the Floquet multipliers of the monodromy Φ(T). ``xa`` = [φ, φ̇, vec(Ψ)] (symbolic)."""
     x = xa[:2]
     f = tilt_rhs(x, windage, q, k)
-    A = ca.jacobian(f, x) * ca.DM(np.outer(1.0 / _SCALE, _SCALE))
-    return ca.vertcat(f, ca.vec(ca.mtimes(A, ca.reshape(xa[2:], 2, 2))))
+    return ca.vertcat(f, ca.vec(ca.mtimes(scaled_jacobian(f, x), ca.reshape(xa[2:], 2, 2))))
 
 
 def variational_functions(k: dm.ModelConstants) -> dict[str, ca.Function]:
@@ -222,8 +227,7 @@ def monodromy_nodes(Z, U, T: float, q, n_intervals: int, degree: int,
     C, D, _ = (np.asarray(m) for m in ca.collocation_coeff(tau))
     x, uu = ca.SX.sym("x", 2), ca.SX.sym("u", 1)
     qs = ca.SX.sym("q", len(TILT_PARAMETERS))
-    A_fn = ca.Function("A", [x, uu, qs], [ca.jacobian(tilt_rhs(x, uu[0], qs, k), x)
-                                          * ca.DM(np.outer(1.0 / _SCALE, _SCALE))])
+    A_fn = ca.Function("A", [x, uu, qs], [scaled_jacobian(tilt_rhs(x, uu[0], qs, k), x)])
     h = T / n_intervals
     K1 = degree + 1
     out = np.zeros((4, n_intervals * K1))
