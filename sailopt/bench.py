@@ -62,7 +62,8 @@ def _bench_design(quick: bool) -> dict:
     specs, params, limits, bounds, start = problem_inputs(_shipped("seed_1kw_design"))
     spec = max(specs, key=lambda s: s.n_sails)
     return bench_design(spec, params, limits, bounds, start,
-                        bin_counts=(5, 10) if quick else (5, 10, 20, 40))
+                        bin_counts=(5, 10) if quick else (5, 10, 20, 40),
+                        n_extra_starts=0 if quick else 2)
 
 
 @benchmark("periodic_design_ipopt_vs_slsqp")

@@ -216,6 +216,19 @@ def test_slsqp_time_limit_is_reported_not_hidden():
                                                           params)[1]["aep_J"], rel=1e-12)
 
 
+def test_benchmark_starts_are_reproducible_and_within_their_spread():
+    """The benchmark's perturbed start designs: the first is the study's, the others scale every
+    value by a factor within ±10 %, and the same seed gives the same starts on every run."""
+    from sailopt.problems import design_bench as db
+
+    design = {"outer_diameter_m": 6.0, "stiffness_N_m": 2e5, "platform_height_m": 1.2}
+    a, b = db.perturbed_designs(design, 3), db.perturbed_designs(design, 3)
+    assert a == b and a[0] == design and len(a) == 4
+    for d in a[1:]:
+        ratios = np.array([d[n] / design[n] for n in design])
+        assert np.all(np.abs(ratios - 1.0) <= 0.1) and np.any(np.abs(ratios - 1.0) > 1e-3)
+
+
 @pytest.mark.parametrize("phi,rate", [(0.05, 0.0), (0.08, 0.3), (-0.06, -0.4), (0.12, 0.9)])
 def test_tilt_aerodynamics_is_the_3d_model_restricted_to_the_wind_plane(phi, rate):
     """For a pure tilt about the mass centre in the plane of the wind, the 3-D model's

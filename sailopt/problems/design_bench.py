@@ -27,17 +27,28 @@ def slsqp(nlp: dn.DesignNLP, params, limits, bounds, x0_phys, time_limit_s: floa
     after ``time_limit_s`` (s) if given (reported as such, with the point reached)."""
     from scipy.optimize import minimize
 
-    f_fn = ca.Function("f", [nlp.nlp["x"], nlp.nlp["p"]], [nlp.nlp["f"]])
-    g_fn = ca.Function("g", [nlp.nlp["x"], nlp.nlp["p"]], [nlp.nlp["g"]])
+    fg_fn = ca.Function("fg", [nlp.nlp["x"], nlp.nlp["p"]], [nlp.nlp["f"], nlp.nlp["g"]])
     lbx, ubx = nlp.x_bounds(bounds)
     lbg, ubg = nlp._row_bounds(limits)
     start = time.perf_counter()
     last = {"z": np.clip(x0_phys, lbx, ubx) / nlp.x_scale, "iterations": 0}
+    cache: dict[bytes, tuple[float, np.ndarray]] = {}
+
+    def fg(z) -> tuple[float, np.ndarray]:
+        # SciPy differences f, the equality and the inequality rows separately at the same
+        # points: one model evaluation per point keeps the baseline from paying 3x for that
+        key = np.asarray(z, dtype=float).tobytes()
+        if key not in cache:
+            if time_limit_s is not None and time.perf_counter() - start > time_limit_s:
+                raise _TimeUp
+            if len(cache) > 4 * len(lbx):
+                cache.clear()
+            f_val, g_val = fg_fn(z, params)
+            cache[key] = (float(f_val), bk.to_numpy(g_val).ravel())
+        return cache[key]
 
     def g(z):
-        if time_limit_s is not None and time.perf_counter() - start > time_limit_s:
-            raise _TimeUp
-        return bk.to_numpy(g_fn(z, params)).ravel()
+        return fg(z)[1]
 
     fin_hi, fin_lo = np.isfinite(ubg), np.isfinite(lbg)
     eq = fin_hi & fin_lo & (ubg == lbg)
@@ -50,7 +61,7 @@ def slsqp(nlp: dn.DesignNLP, params, limits, bounds, x0_phys, time_limit_s: floa
 
     timed_out, message, success = False, "", False
     try:
-        res = minimize(lambda z: float(f_fn(z, params)), last["z"], method="SLSQP",
+        res = minimize(lambda z: fg(z)[0], last["z"], method="SLSQP",
                        constraints=cons, callback=keep,
                        bounds=list(zip(lbx / nlp.x_scale, ubx / nlp.x_scale, strict=True)),
                        options={"maxiter": max_iterations, "ftol": 1e-10})
@@ -61,7 +72,7 @@ def slsqp(nlp: dn.DesignNLP, params, limits, bounds, x0_phys, time_limit_s: floa
         message = f"stopped at the time limit {time_limit_s:.3g} s"
     wall = time.perf_counter() - start
     x = z * nlp.x_scale
-    g_end = bk.to_numpy(g_fn(z, params)).ravel()
+    g_end = bk.to_numpy(fg_fn(z, params)[1]).ravel()
     viol = float(np.max(np.concatenate([[0.0], (g_end - ubg)[fin_hi], (lbg - g_end)[fin_lo]])))
     return {"success": success, "message": message, "iterations": iterations,
             "stopped_at_time_limit": timed_out, "wall_time_s": wall,
@@ -87,14 +98,46 @@ def _comparison(nlp, ipopt: dn.DesignSolution, other: dict) -> dict:
             "objective_unit": _UNIT[nlp.spec.objective]}
 
 
+def perturbed_designs(design0: dict, n_extra: int = 2, relative: float = 0.1,
+                      seed: int = 20261213) -> list[dict]:
+    """``design0`` and ``n_extra`` copies with every value scaled by a factor drawn uniformly
+    in [1 − relative, 1 + relative] (fixed seed, so every run compares the same starts)."""
+    rng = np.random.default_rng(seed)
+    names = sorted(design0)
+    out = [dict(design0)]
+    for _ in range(n_extra):
+        factors = rng.uniform(1.0 - relative, 1.0 + relative, len(names))
+        out.append({n: float(design0[n]) * f for n, f in zip(names, factors, strict=True)})
+    return out
+
+
 def bench_design(spec: dn.DesignSpec, params, limits, bounds, design0,
-                 bin_counts=(5, 10, 20, 40)) -> dict:
-    """The quasi-static NLP: IPOPT against SLSQP from the same start (module docstring), plus
-    the wall time at ``bin_counts`` wind bins and the least-squares exponent of time vs bins."""
+                 bin_counts=(5, 10, 20, 40), n_extra_starts: int = 2) -> dict:
+    """The quasi-static NLP: IPOPT against SLSQP from the same start (module docstring), from
+    the study's start and from ``n_extra_starts`` perturbed start designs
+    (:func:`perturbed_designs` through :func:`design_nlp.initial_guess`: SLSQP's iteration
+    count is sensitive to its path, so one start is one sample); the ratio
+    reported is the median over the starts where both converged to the same optimum (objectives
+    within 1e-4 relative). Plus the wall time at ``bin_counts`` wind bins and the
+    least-squares exponent of time vs bins."""
     nlp = dn.design_nlp(spec)
-    x0 = dn.initial_guess(nlp, design0, params, bounds, limits)
-    out = _comparison(nlp, nlp.solve(params, limits, bounds, x0),
-                      slsqp(nlp, params, limits, bounds, x0))
+    runs = []
+    for i, design in enumerate(perturbed_designs(design0, n_extra_starts)):
+        start = dn.initial_guess(nlp, design, params, bounds, limits)
+        c = _comparison(nlp, nlp.solve(params, limits, bounds, start),
+                        slsqp(nlp, params, limits, bounds, start))
+        c["start"] = "study" if i == 0 else f"perturbed {i}"
+        c["same_optimum"] = bool(
+            c["ipopt"]["status"] in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+            and c["slsqp"]["success"]
+            and abs(c["objective_difference"]) <= 1e-4 * abs(c["ipopt"]["objective"]))
+        runs.append(c)
+    agreed = [c["wall_time_ratio_slsqp_over_ipopt"] for c in runs if c["same_optimum"]]
+    out = {"starts": runs, "n_same_optimum": len(agreed),
+           "median_wall_time_ratio_slsqp_over_ipopt": float(np.median(agreed)) if agreed
+           else None,
+           "min_wall_time_ratio_slsqp_over_ipopt": float(min(agreed)) if agreed else None,
+           "target_ratio": 20.0}
     growth = []
     for nbins in bin_counts:
         speeds = tuple(np.linspace(spec.bin_speeds_m_s[0], spec.bin_speeds_m_s[-1], nbins))

@@ -207,6 +207,22 @@ def tilt_axis(alpha_rad: float) -> np.ndarray:
     return -np.array([math.cos(alpha_rad), math.sin(alpha_rad), 0.0])
 
 
+def symmetric_wind_direction_rad(alpha_rad: float) -> float:
+    """The wind direction in [π/6, π/2] that the octahedral platform's symmetry (home yaw π/3:
+    rotations by 2π/3 and mirror lines at π/6 + kπ/3, the dihedral group D3) maps α (rad) to.
+    A tilt of ±φ toward α with the wind from α then gives the same six leg lengths and forces,
+    permuted among the legs, as at the returned direction: a constraint on every leg at α holds
+    if and only if it holds at the representative."""
+    a = math.fmod(float(alpha_rad), 2.0 * math.pi / 3.0)
+    if a < 0.0:
+        a += 2.0 * math.pi / 3.0
+    if a < math.pi / 6.0:
+        a = math.pi / 3.0 - a
+    elif a > math.pi / 2.0:
+        a = math.pi - a
+    return a
+
+
 def tilt_leg_rates(J, pivot_height_m, alpha_rad: float):
     """g = ∂L/∂φ (6, m/rad) at the pose of J for a tilt about S z_S above the upper centroid:
     J·[e × (−z_S ẑ); e]."""
@@ -280,17 +296,17 @@ def cycle(v_sail_m_s, beta_rad, windage, rho_kg_m3, area_m2, arm_m, omega_rad_s,
     relative = v_sail_m_s - vbar
     q_open = 0.5 * rho_kg_m3 * relative * bk.sqrt(relative**2 + _SPEED_EPS_M_S**2)
     q_vent = 0.5 * rho_kg_m3 * (v_sail_m_s + vbar) ** 2
-    w_open, w_vent, m_sum = 0.0, 0.0, 0.0
+    # both strokes sweep the same incidences φ = β x_k: stroke_moment_Nm's shape
+    # C_D cos φ − C_L sin φ is common to them, so its Gauss–Legendre sum is formed once
+    shape = 0.0
     for x, w in zip(GAUSS_NODES, GAUSS_WEIGHTS, strict=True):
         phi = beta_rad * float(x)
-        mo = stroke_moment_Nm(phi, q_open, windage * area_m2, arm_m, aspect_ratio,
-                              stall_angle_rad, k)
-        mv = stroke_moment_Nm(phi, q_vent, k.vented_windage * area_m2, arm_m, aspect_ratio,
-                              stall_angle_rad, k)
-        w_open = w_open + float(w) * mo
-        w_vent = w_vent + float(w) * mv
-        m_sum = m_sum + float(w) * (mo + mv)
-    w_open, w_vent = beta_rad * w_open, beta_rad * w_vent
+        c_lift, c_drag = ring_wing_coefficients(phi, aspect_ratio, stall_angle_rad, k)
+        shape = shape + float(w) * (c_drag * bk.cos(phi) - c_lift * bk.sin(phi))
+    mo = arm_m * q_open * windage * area_m2 * shape
+    mv = arm_m * q_vent * k.vented_windage * area_m2 * shape
+    m_sum = mo + mv
+    w_open, w_vent = beta_rad * mo, beta_rad * mv
     w_fric = friction_per_rad_N_m * beta_rad
     w_pto = c_phi_Nms_rad * beta_rad**2 * omega_rad_s * math.pi
     p_raw = k.generator_efficiency * 0.5 * c_phi_Nms_rad * beta_rad**2 * omega_rad_s**2

@@ -128,6 +128,15 @@ class DesignSpec:
         return [2.0 * math.pi * i / self.n_alpha for i in range(self.n_alpha)]
 
     @property
+    def row_alphas_rad(self) -> list[float]:
+        """The sampled directions that the pose and survival rows need: each α folded into
+        [π/6, π/2] by the platform's symmetry (design_model.symmetric_wind_direction_rad),
+        duplicates dropped. Every leg at a folded direction stands for a leg at each of its
+        images, so the rows constrain exactly what rows at all ``alphas_rad`` would."""
+        folded = sorted({round(dm.symmetric_wind_direction_rad(a), 12) for a in self.alphas_rad})
+        return folded
+
+    @property
     def periodic(self) -> bool:
         return self.power_model == "periodic"
 
@@ -349,7 +358,8 @@ def build_expressions(spec: DesignSpec, x, p):
     weight = ca.vertcat(0.0, 0.0, -m * GRAVITY_M_S2)
     v_op = float(spec.operating_wind_max_m_s or spec.bin_speeds_m_s[-1])
     v_op_sail = dm.wind_at_height_m_s(v_op, z_sail, k)
-    poses = [(0.0, 0.0)] + [(al, sg * spec.tilt_limit_rad) for al in spec.alphas_rad
+    # the D3 symmetry of the platform: rows at the folded directions stand for all directions
+    poses = [(0.0, 0.0)] + [(al, sg * spec.tilt_limit_rad) for al in spec.row_alphas_rad
                             for sg in (1.0, -1.0)]
     for al, phi in poses:
         R = tilt_rotation(al, phi)
@@ -374,7 +384,7 @@ def build_expressions(spec: DesignSpec, x, p):
                      ca.vertcat(f[i] - F_qs, -f[i] - F_qs), -ca.inf, 0.0, "N", _FORCE_ROW_N)
     q_surv = 0.5 * rho * dm.wind_at_height_m_s(v_surv, z_sail, k) ** 2
     f_fold = gamma * q_surv * k.folded_drag_coefficient * k.folded_area_fraction * area
-    for al in spec.alphas_rad:
+    for al in spec.row_alphas_rad:
         down = ca.DM([-math.sin(al), math.cos(al), 0.0])
         f_s = f_fold * down
         w = _wrench(f_s + weight, Lm * ca.DM([0, 0, 1.0]), f_s, l_cm * ca.DM([0, 0, 1.0]),
@@ -477,9 +487,11 @@ class DesignNLP:
         the free-design stage away to the no-swing orbits)."""
         warm = warm or self.spec.periodic
         if warm not in self._solvers:
+            # the adaptive barrier without its fall-back to monotone mode: measured on the
+            # shipped studies, it takes half the iterations from the cold start (README)
             ipopt = {"print_level": 0, "max_iter": self.spec.max_iterations, "tol": 1e-8,
-                     "acceptable_tol": 1e-6,
-                     "mu_strategy": "adaptive", "sb": "yes"}
+                     "acceptable_tol": 1e-6, "mu_strategy": "adaptive",
+                     "adaptive_mu_globalization": "never-monotone-mode", "sb": "yes"}
             if warm:
                 ipopt.update({"warm_start_init_point": "yes", "warm_start_bound_push": 1e-9,
                               "warm_start_mult_bound_push": 1e-9, "warm_start_slack_bound_push":
