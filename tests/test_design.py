@@ -215,6 +215,26 @@ def test_small_design_converges_and_audit_passes(small_solution):
     assert sol.outputs["aep_J"] > 0
 
 
+def test_leg_rate_bound_is_the_largest_leg_rate(small_solution):
+    """Law: the leg rate g(α) = J t(α) of a tilt about the pivot is linear in (cos α, sin α), so
+    the largest over every direction is max_i |(g_i(0), g_i(π/2))|; the reported bound G equals
+    it (to 1e-9, checked on a dense α grid with physics.platform's Jacobian), and lowering G to
+    it left the AEP of IPOPT's solution unchanged (G is flat for the AEP)."""
+    sol = small_solution
+    geom = pf.PlatformGeometry.octahedral(sol.value("upper_side_m"), sol.value("lower_side_m"),
+                                          sol.value("platform_height_m"))
+    J0 = pf.jacobian(geom, *geom.home_pose)
+    pivot = float(sol.outputs["pivot_height_m"])
+    dense = max(float(np.max(np.abs(dm.tilt_leg_rates(J0, pivot, a))))
+                for a in np.linspace(0.0, 2.0 * math.pi, 3601))
+    assert sol.value("leg_rate_max_m_rad") == pytest.approx(dense, rel=1e-6)
+    assert sol.value("leg_rate_max_m_rad") >= dense * (1 - 1e-9)
+    nlp = dn.design_nlp(SMALL)
+    raw = nlp.solve(PARAMS, LIMITS, BOUNDS, dn.initial_guess(nlp, START, PARAMS, BOUNDS, LIMITS))
+    assert raw.ok and raw.value("leg_rate_max_m_rad") >= sol.value("leg_rate_max_m_rad")
+    assert sol.objective_value == pytest.approx(raw.objective_value, rel=1e-12)
+
+
 def test_warm_start_needs_fewer_iterations(small_solution):
     """Re-solving the built NLP for a site 0.1 m/s windier from the previous primal-dual point
     takes fewer IPOPT iterations than a cold start from the defaults, to the same optimum."""

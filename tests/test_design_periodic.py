@@ -217,12 +217,13 @@ def test_slsqp_time_limit_is_reported_not_hidden():
 
 
 def test_benchmark_starts_are_reproducible_and_within_their_spread():
-    """The benchmark's perturbed start designs: the first is the study's, the others scale every
+    """The perturbed start designs (benchmark, periodic multi-start): the first is the study's,
+    the others scale every
     value by a factor within ±10 %, and the same seed gives the same starts on every run."""
-    from sailopt.problems import design_bench as db
+    from sailopt.problems import design_nlp as dn
 
     design = {"outer_diameter_m": 6.0, "stiffness_N_m": 2e5, "platform_height_m": 1.2}
-    a, b = db.perturbed_designs(design, 3), db.perturbed_designs(design, 3)
+    a, b = dn.perturbed_designs(design, 3), dn.perturbed_designs(design, 3)
     assert a == b and a[0] == design and len(a) == 4
     for d in a[1:]:
         ratios = np.array([d[n] / design[n] for n in design])
@@ -324,3 +325,39 @@ def test_monodromy_nodes_satisfy_the_collocated_variational_rows():
     # the last continuity column holds Ψ_end − Ψ(0): Ψ_end is the returned monodromy
     assert np.allclose(np.asarray(cont)[2:, N - 1] + psi[:, 0], psi_T.ravel(order="F"),
                        atol=1e-12)
+
+
+def test_multistart_keeps_the_best_converged_end_and_reports_every_start(monkeypatch):
+    """The periodic multi-start: every start's homotopy runs (from the study's start first, then
+    from the perturbed designs), the best converged AEP is kept, a failed start is listed with no
+    objective, and every stage of every start counts in the stages (stubbed homotopy)."""
+    from sailopt.problems import design_nlp as dn
+
+    ends = {0: ("optimal", 5.0), 1: ("not_converged", 9.0), 2: ("optimal", 7.0)}
+    seen = []
+
+    def fake(spec, params, limits, bounds, design0, stages):
+        k = len(seen)
+        seen.append(design0)
+        status, value = ends[k]
+        sol = dn.DesignSolution(status, "Solve_Succeeded" if status == "optimal" else
+                                "Maximum_Iterations_Exceeded", 10 + k, 0.1, value, np.zeros(1),
+                                ["x"], np.zeros(1), np.zeros(0), np.zeros(1), [], {})
+        stages.append(("quasi-static design (start of the homotopy)", sol))
+        stages.append(("design free, warm from the orbits", sol))
+        return sol
+
+    monkeypatch.setattr(dn, "_solve_periodic", fake)
+    monkeypatch.setattr(dn, "tighten_leg_rate_bound", lambda *a: None)
+    monkeypatch.setattr(dn, "design_nlp", lambda spec: None)
+    spec = dn.DesignSpec(n_sails=1, bin_speeds_m_s=(4.0, 8.0), tilt_limit_rad=0.17,
+                         power_model="periodic")
+    design0 = {"outer_diameter_m": 6.0, "stiffness_N_m": 2e5}
+    final = dn.solve_design(spec, [1.2] * 6, {}, {}, design0, n_starts=3)
+    assert seen[0] == design0 and seen[1:] == dn.perturbed_designs(design0, 2)[1:]
+    assert final.objective_value == 7.0
+    assert [s["objective"] for s in final.starts] == [5.0, None, 7.0]
+    assert [s["kept"] for s in final.starts] == [False, False, True]
+    assert len(final.stages) == 6 and final.stages[0]["stage"].startswith("start 1: ")
+    with pytest.raises(ValueError, match="n_starts"):
+        dn.solve_design(spec, [1.2] * 6, {}, {}, design0, n_starts=0)

@@ -151,6 +151,10 @@ class PeriodicModelConfig(Strict):
     floquet_radius_max: Annotated[float, Field(gt=0, lt=1, allow_inf_nan=False)] = 0.97
     """Bound on the Floquet multipliers of every orbit in the NLP (its collocated variational
     equation); below the certificate's 1 − 1e-3 by a margin for the discretisation error."""
+    n_starts: Annotated[int, Field(ge=1, le=8)] = 1
+    """Homotopies run: from the study's start and from ``n_starts − 1`` start designs with every
+    value scaled by a factor in [0.9, 1.1] (fixed seed); the best converged optimum is kept and
+    every start's AEP reported (the periodic NLP is non-convex: its optimum is local)."""
 
     @model_validator(mode="after")
     def _period(self):

@@ -98,31 +98,18 @@ def _comparison(nlp, ipopt: dn.DesignSolution, other: dict) -> dict:
             "objective_unit": _UNIT[nlp.spec.objective]}
 
 
-def perturbed_designs(design0: dict, n_extra: int = 2, relative: float = 0.1,
-                      seed: int = 20261213) -> list[dict]:
-    """``design0`` and ``n_extra`` copies with every value scaled by a factor drawn uniformly
-    in [1 − relative, 1 + relative] (fixed seed, so every run compares the same starts)."""
-    rng = np.random.default_rng(seed)
-    names = sorted(design0)
-    out = [dict(design0)]
-    for _ in range(n_extra):
-        factors = rng.uniform(1.0 - relative, 1.0 + relative, len(names))
-        out.append({n: float(design0[n]) * f for n, f in zip(names, factors, strict=True)})
-    return out
-
-
 def bench_design(spec: dn.DesignSpec, params, limits, bounds, design0,
                  bin_counts=(5, 10, 20, 40), n_extra_starts: int = 2) -> dict:
     """The quasi-static NLP: IPOPT against SLSQP from the same start (module docstring), from
     the study's start and from ``n_extra_starts`` perturbed start designs
-    (:func:`perturbed_designs` through :func:`design_nlp.initial_guess`: SLSQP's iteration
-    count is sensitive to its path, so one start is one sample); the ratio
+    (:func:`design_nlp.perturbed_designs` through :func:`design_nlp.initial_guess`: SLSQP's
+    iteration count is sensitive to its path, so one start is one sample); the ratio
     reported is the median over the starts where both converged to the same optimum (objectives
     within 1e-4 relative). Plus the wall time at ``bin_counts`` wind bins and the
     least-squares exponent of time vs bins."""
     nlp = dn.design_nlp(spec)
     runs = []
-    for i, design in enumerate(perturbed_designs(design0, n_extra_starts)):
+    for i, design in enumerate(dn.perturbed_designs(design0, n_extra_starts)):
         start = dn.initial_guess(nlp, design, params, bounds, limits)
         c = _comparison(nlp, nlp.solve(params, limits, bounds, start),
                         slsqp(nlp, params, limits, bounds, start))

@@ -169,6 +169,7 @@ class DesignSolution:
     n_sails: int = 1
     history: dict = field(default_factory=dict)  # IPOPT per-iteration obj, inf_pr, inf_du
     quasi_static: DesignSolution | None = None  # periodic model: the homotopy's first stage
+    starts: list[dict] = field(default_factory=list)  # periodic multi-start: every start's end
 
     @property
     def ok(self) -> bool:
@@ -712,6 +713,30 @@ def qs_spec(spec: DesignSpec) -> DesignSpec:
     return replace(spec, power_model="quasi_static")
 
 
+def _periodic_multistart(spec, params, limits, bounds, design0, n_starts) -> DesignSolution:
+    """The periodic homotopy from each start design (solve_design); the best converged end."""
+    if isinstance(n_starts, bool) or not isinstance(n_starts, int) or n_starts < 1:
+        raise ValueError(f"n_starts must be an integer >= 1, got {n_starts!r}")
+    ends, rows = [], []
+    for k, design in enumerate(perturbed_designs(design0, n_starts - 1)):
+        stages: list = []
+        end = _solve_periodic(spec, params, limits, bounds, design, stages)
+        if end.ok:
+            tighten_leg_rate_bound(design_nlp(spec), end, params)
+        end.quasi_static = stages[0][1]
+        rows += _stage_rows(stages, "" if n_starts == 1 else f"start {k + 1}: ")
+        ends.append(end)
+    good = [e for e in ends if e.ok]
+    sign = 1.0 if spec.objective == "aep" else -1.0
+    final = max(good, key=lambda e: sign * e.objective_value) if good else ends[0]
+    final.stages = rows
+    unit = {"aep": "J", "cost": "cost units", "peak_leg_force": "N"}[spec.objective]
+    final.starts = [{"start": k + 1, "status": e.return_status,
+                     "objective": e.objective_value if e.ok else None, "unit": unit,
+                     "kept": e is final} for k, e in enumerate(ends)]
+    return final
+
+
 def _solve_periodic(spec, params, limits, bounds, design0, stages) -> DesignSolution:
     """The periodic model's homotopy: the quasi-static optimum; its cycles as orbits with the
     design held; then the design freed, warm-started (a cold start from the study's start is
@@ -775,18 +800,34 @@ def _stiffen_to_stability(nlp: DesignNLP, x: np.ndarray, params, bounds, limits)
     x[i] = hi
 
 
+def perturbed_designs(design0: dict, n_extra: int = 2, relative: float = 0.1,
+                      seed: int = 20261213) -> list[dict]:
+    """``design0`` and ``n_extra`` copies with every value scaled by a factor drawn uniformly
+    in [1 − relative, 1 + relative] (fixed seed, so every run uses the same starts)."""
+    rng = np.random.default_rng(seed)
+    names = sorted(design0)
+    out = [dict(design0)]
+    for _ in range(n_extra):
+        factors = rng.uniform(1.0 - relative, 1.0 + relative, len(names))
+        out.append({n: float(design0[n]) * f for n, f in zip(names, factors, strict=True)})
+    return out
+
+
+def _stage_rows(stages, prefix: str = "") -> list[dict]:
+    return [{"stage": prefix + name, "status": s.return_status, "iterations": s.iterations,
+             "wall_time_s": s.wall_time_s} for name, s in stages]
+
+
 def solve_design(spec: DesignSpec, params, limits: dict, bounds: dict, design0: dict,
-                 relax_force: float = 10.0) -> DesignSolution:
+                 relax_force: float = 10.0, n_starts: int = 1) -> DesignSolution:
     """Cold solve from the start; if IPOPT fails there, the homotopy: the leg-force rating relaxed
     ×``relax_force`` first, then the real problem warm-started from that optimum. The periodic
-    model starts from the quasi-static optimum (:func:`_solve_periodic`)."""
+    model starts from the quasi-static optimum (:func:`_solve_periodic`), ``n_starts`` times:
+    from the study's start and from ``n_starts − 1`` perturbed start designs
+    (:func:`perturbed_designs`); the best converged end is kept, every start's end is listed in
+    ``starts`` and every stage of every start counts in ``stages``."""
     if spec.periodic:
-        stages: list = []
-        final = _solve_periodic(spec, params, limits, bounds, design0, stages)
-        final.quasi_static = stages[0][1]
-        final.stages = [{"stage": name, "status": s.return_status, "iterations": s.iterations,
-                         "wall_time_s": s.wall_time_s} for name, s in stages]
-        return final
+        return _periodic_multistart(spec, params, limits, bounds, design0, n_starts)
     nlp = design_nlp(spec)
     x0 = initial_guess(nlp, design0, params, bounds, limits)
     final = nlp.solve(params, limits, bounds, x0)
@@ -800,11 +841,32 @@ def solve_design(spec: DesignSpec, params, limits: dict, bounds: dict, design0: 
             final = nlp.solve(params, limits, bounds, first.x, first.lam_x, first.lam_g,
                               warm=True)
             stages.append(("warm start from the relaxed optimum", final))
-    final.stages = [{"stage": name, "status": s.return_status, "iterations": s.iterations,
-                     "wall_time_s": s.wall_time_s} for name, s in stages]
+    final.stages = _stage_rows(stages)
     if final.ok and not spec.periodic:
         trim_windage(nlp, final, params)
+        tighten_leg_rate_bound(nlp, final, params)
     return final
+
+
+def tighten_leg_rate_bound(nlp: DesignNLP, sol: DesignSolution, params) -> None:
+    """Set G (m/rad) to the largest tilt leg rate over every wind direction, the value its rows
+    allow at the least. G enters the objective only through the cost (leg stroke 2Gβ) and every
+    other row only as G × |·| ≤ limit, so at an optimum where G is above that rate the AEP and
+    peak-force objectives are flat in G, its rows have zero multipliers, and lowering G keeps
+    the point feasible and optimal: the reported G and cost no longer depend on where IPOPT
+    stopped along that flat direction."""
+    i = DESIGN_NAMES.index("leg_rate_max_m_rad")
+    rates = [v for name, v, *_ in sol.rows if name.startswith("tilt leg rate within G")]
+    G = float(sol.x[i])
+    tight = math.sqrt(max(G**2 + max(rates), 0.0))
+    if tight >= G:
+        return
+    sol.x[i] = tight
+    g, sol.outputs = nlp.evaluate(sol.x, params)
+    sol.rows = [(n, float(v), a, b, un) for (n, _, a, b, un), v in zip(sol.rows, g, strict=True)]
+    sol.objective_value = {"aep": float(sol.outputs["aep_J"]), "cost": float(sol.outputs["cost"]),
+                           "peak_leg_force": float(sol.x[DESIGN_NAMES.index(
+                               "leg_force_design_N")])}[nlp.spec.objective]
 
 
 def trim_windage(nlp: DesignNLP, sol: DesignSolution, params) -> None:
@@ -824,10 +886,11 @@ def trim_windage(nlp: DesignNLP, sol: DesignSolution, params) -> None:
     sol.rows = [(n, float(v), a, b, un) for (n, _, a, b, un), v in zip(sol.rows, g, strict=True)]
 
 
-def best_over_sail_counts(specs: list[DesignSpec], params, limits, bounds, design0):
+def best_over_sail_counts(specs: list[DesignSpec], params, limits, bounds, design0,
+                          n_starts: int = 1):
     """Solve each n_sails and keep the best converged one ("aep": largest, else smallest);
-    returns (best or None, every solution)."""
-    sols = [solve_design(s, params, limits, bounds, design0) for s in specs]
+    returns (best or None, every solution). ``n_starts``: the periodic model's starts."""
+    sols = [solve_design(s, params, limits, bounds, design0, n_starts=n_starts) for s in specs]
     good = [s for s in sols if s.ok]
     if not good:
         return None, sols

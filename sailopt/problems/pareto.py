@@ -89,6 +89,7 @@ def epsilon_chain(spec: dn.DesignSpec, params, limits: dict, bounds: dict, desig
             iters, used_warm = sol.iterations, True
             if sol.ok:
                 dn.trim_windage(nlp, sol, params)
+                dn.tighten_leg_rate_bound(nlp, sol, params)
         if sol is None or not sol.ok:
             cold = dn.solve_design(spec, params, lim, bounds, design0)
             iters += sum(st["iterations"] for st in cold.stages)
