@@ -14,8 +14,6 @@ from sailopt import backend as bk
 
 from . import design_nlp as dn
 
-_UNIT = {"aep": "J", "cost": "cost units", "peak_leg_force": "N"}
-
 
 class _TimeUp(Exception):
     """Raised inside SLSQP's constraint function once its time limit has passed."""
@@ -76,15 +74,8 @@ def slsqp(nlp: dn.DesignNLP, params, limits, bounds, x0_phys, time_limit_s: floa
     viol = float(np.max(np.concatenate([[0.0], (g_end - ubg)[fin_hi], (lbg - g_end)[fin_lo]])))
     return {"success": success, "message": message, "iterations": iterations,
             "stopped_at_time_limit": timed_out, "wall_time_s": wall,
-            "objective": _objective(nlp, x, params),
+            "objective": dn.objective_of(nlp.spec, x, nlp.evaluate(x, params)[1]),
             "max_constraint_violation_scaled": viol}
-
-
-def _objective(nlp: dn.DesignNLP, x, params) -> float:
-    key = {"aep": "aep_J", "cost": "cost"}.get(nlp.spec.objective)
-    if key is None:
-        return float(x[dn.DESIGN_NAMES.index("leg_force_design_N")])
-    return float(nlp.evaluate(x, params)[1][key])
 
 
 def _comparison(nlp, ipopt: dn.DesignSolution, other: dict) -> dict:
@@ -95,7 +86,7 @@ def _comparison(nlp, ipopt: dn.DesignSolution, other: dict) -> dict:
             "wall_time_ratio_slsqp_over_ipopt": other["wall_time_s"] / max(ipopt.wall_time_s,
                                                                             1e-12),
             "objective_difference": other["objective"] - ipopt.objective_value,
-            "objective_unit": _UNIT[nlp.spec.objective]}
+            "objective_unit": dn.OBJECTIVE_UNITS[nlp.spec.objective]}
 
 
 def bench_design(spec: dn.DesignSpec, params, limits, bounds, design0,

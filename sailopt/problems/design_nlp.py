@@ -52,6 +52,7 @@ LIMITS = ("leg_length_min_m", "leg_length_max_m", "cylinder_dead_length_m",
           "condition_number_max", "rest_tilt_eigenvalue_min_rad2_s2",
           "cost_budget", "aep_min_J", "mass_max_kg")
 OBJECTIVES = ("aep", "cost", "peak_leg_force")
+OBJECTIVE_UNITS = {"aep": "J", "cost": "cost units", "peak_leg_force": "N"}
 POWER_MODELS = ("quasi_static", "periodic")
 SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 AEP_SCALE_J = 1e8
@@ -133,8 +134,7 @@ class DesignSpec:
         [π/6, π/2] by the platform's symmetry (design_model.symmetric_wind_direction_rad),
         duplicates dropped. Every leg at a folded direction stands for a leg at each of its
         images, so the rows constrain exactly what rows at all ``alphas_rad`` would."""
-        folded = sorted({round(dm.symmetric_wind_direction_rad(a), 12) for a in self.alphas_rad})
-        return folded
+        return sorted({round(dm.symmetric_wind_direction_rad(a), 12) for a in self.alphas_rad})
 
     @property
     def periodic(self) -> bool:
@@ -587,17 +587,15 @@ class DesignNLP:
         hi = np.array(self._row_bounds(limits)[1]) * self._row_scale
         rows = [(n, float(v), float(a), float(b), un) for n, v, a, b, un in
                 zip(self.row_names, g, lo, hi, self.row_units, strict=True)]
-        obj = {"aep": float(outs["aep_J"]), "cost": float(outs["cost"]),
-               "peak_leg_force": float(x[DESIGN_NAMES.index("leg_force_design_N")])}
         sens = self._sensitivities(lam_x, lam_g, lbx, ubx, xs) if status == "optimal" else []
-        return DesignSolution(status, rs, iters, wall, obj[self.spec.objective], x,
+        return DesignSolution(status, rs, iters, wall, objective_of(self.spec, x, outs), x,
                               list(self.x_names), lam_x, lam_g, xs, rows, outs, sens,
                               n_sails=self.spec.n_sails)
 
     def _sensitivities(self, lam_x, lam_g, lbx, ubx, xs, tol=1e-8) -> list[dict]:
         """d(objective)/d(limit) = −λ·f_ref/scale in the objective's units per limit unit
         (CasADi: d f*/d bound = −λ, f = objective/f_ref, bound = limit/scale)."""
-        unit = {"aep": "J", "cost": "cost units", "peak_leg_force": "N"}[self.spec.objective]
+        unit = OBJECTIVE_UNITS[self.spec.objective]
         f_ref = abs(self.objective_scale)
         sign = -1.0 if self.objective_scale < 0 else 1.0  # maximising AEP: f = −AEP/ref
         out = []
@@ -730,7 +728,7 @@ def _periodic_multistart(spec, params, limits, bounds, design0, n_starts) -> Des
     sign = 1.0 if spec.objective == "aep" else -1.0
     final = max(good, key=lambda e: sign * e.objective_value) if good else ends[0]
     final.stages = rows
-    unit = {"aep": "J", "cost": "cost units", "peak_leg_force": "N"}[spec.objective]
+    unit = OBJECTIVE_UNITS[spec.objective]
     final.starts = [{"start": k + 1, "status": e.return_status,
                      "objective": e.objective_value if e.ok else None, "unit": unit,
                      "kept": e is final} for k, e in enumerate(ends)]
@@ -864,9 +862,17 @@ def tighten_leg_rate_bound(nlp: DesignNLP, sol: DesignSolution, params) -> None:
     sol.x[i] = tight
     g, sol.outputs = nlp.evaluate(sol.x, params)
     sol.rows = [(n, float(v), a, b, un) for (n, _, a, b, un), v in zip(sol.rows, g, strict=True)]
-    sol.objective_value = {"aep": float(sol.outputs["aep_J"]), "cost": float(sol.outputs["cost"]),
-                           "peak_leg_force": float(sol.x[DESIGN_NAMES.index(
-                               "leg_force_design_N")])}[nlp.spec.objective]
+    sol.objective_value = objective_of(nlp.spec, sol.x, sol.outputs)
+
+
+def objective_of(spec: DesignSpec, x_phys, outputs: dict) -> float:
+    """The study's objective at physical x with the model's outputs there: AEP (J), cost proxy
+    (cost units) or the design leg force (N)."""
+    if spec.objective == "aep":
+        return float(outputs["aep_J"])
+    if spec.objective == "cost":
+        return float(outputs["cost"])
+    return float(x_phys[DESIGN_NAMES.index("leg_force_design_N")])
 
 
 def trim_windage(nlp: DesignNLP, sol: DesignSolution, params) -> None:
