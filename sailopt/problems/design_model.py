@@ -260,12 +260,17 @@ def wind_at_height_m_s(v_ref_m_s, z_m, k: ModelConstants):
 # --- the cycle --------------------------------------------------------------------------------
 
 
+def moment_shape(phi_rad, aspect_ratio, stall_angle_rad, k: ModelConstants):
+    """C_D cos φ − C_L sin φ (-) at incidence φ: the tilt moment per r_a q A."""
+    c_lift, c_drag = ring_wing_coefficients(phi_rad, aspect_ratio, stall_angle_rad, k)
+    return c_drag * bk.cos(phi_rad) - c_lift * bk.sin(phi_rad)
+
+
 def stroke_moment_Nm(phi_rad, q_Pa, area_m2, arm_m, aspect_ratio, stall_angle_rad,
                      k: ModelConstants):
     """Aerodynamic moment about S in the tilt sense at tilt φ (N·m):
     r_a q A (C_D cos φ − C_L sin φ) at incidence φ; ``area_m2`` already includes the windage."""
-    c_lift, c_drag = ring_wing_coefficients(phi_rad, aspect_ratio, stall_angle_rad, k)
-    return arm_m * q_Pa * area_m2 * (c_drag * bk.cos(phi_rad) - c_lift * bk.sin(phi_rad))
+    return arm_m * q_Pa * area_m2 * moment_shape(phi_rad, aspect_ratio, stall_angle_rad, k)
 
 
 @dataclass(frozen=True)
@@ -296,13 +301,12 @@ def cycle(v_sail_m_s, beta_rad, windage, rho_kg_m3, area_m2, arm_m, omega_rad_s,
     relative = v_sail_m_s - vbar
     q_open = 0.5 * rho_kg_m3 * relative * bk.sqrt(relative**2 + _SPEED_EPS_M_S**2)
     q_vent = 0.5 * rho_kg_m3 * (v_sail_m_s + vbar) ** 2
-    # both strokes sweep the same incidences φ = β x_k: stroke_moment_Nm's shape
-    # C_D cos φ − C_L sin φ is common to them, so its Gauss–Legendre sum is formed once
+    # both strokes sweep the same incidences φ = β x_k: the moment shape is common to them,
+    # so its Gauss–Legendre sum is formed once
     shape = 0.0
     for x, w in zip(GAUSS_NODES, GAUSS_WEIGHTS, strict=True):
-        phi = beta_rad * float(x)
-        c_lift, c_drag = ring_wing_coefficients(phi, aspect_ratio, stall_angle_rad, k)
-        shape = shape + float(w) * (c_drag * bk.cos(phi) - c_lift * bk.sin(phi))
+        shape = shape + float(w) * moment_shape(beta_rad * float(x), aspect_ratio,
+                                                stall_angle_rad, k)
     mo = arm_m * q_open * windage * area_m2 * shape
     mv = arm_m * q_vent * k.vented_windage * area_m2 * shape
     m_sum = mo + mv
