@@ -26,6 +26,8 @@ import numpy as np
 
 from sailopt import backend as bk
 from sailopt.errors import NotConvergedError
+from sailopt.physics import platform as pf
+from sailopt.physics import platform_symmetry as symmetry
 from sailopt.physics import sail as sailmod
 from sailopt.physics import wind
 from sailopt.physics.body import GRAVITY_M_S2
@@ -324,7 +326,11 @@ def build_expressions(spec: DesignSpec, x, p):
     # g(α) = J t(α) is linear in (cos α, sin α): max over ALL directions of |g_i| is exactly
     # |(g_i(0), g_i(π/2))|, so G bounds every wind direction, not only the sampled ones
     g_0, g_90 = dm.tilt_leg_rates(J0, pivot, 0.0), dm.tilt_leg_rates(J0, pivot, 0.5 * math.pi)
-    for i in range(6):
+    # rows that the platform's symmetry repeats exactly are kept once (physics.platform_symmetry):
+    # duplicated rows add nothing to the feasible set and make the active Jacobian rank-deficient
+    group = symmetry.symmetry_group(pf.PlatformGeometry.octahedral(1.0, 1.7, 1.0,
+                                                                    k.home_yaw_rad))
+    for i in symmetry.distinct_legs(group, [()])[0]:
         rows.add(f"tilt leg rate within G for every wind direction, leg {i + 1}",
                  g_0[i] ** 2 + g_90[i] ** 2 - G**2, -ca.inf, 0.0, "m²/rad²", 1.0)
     g_norm = ca.sqrt(sum_g2)
@@ -362,7 +368,13 @@ def build_expressions(spec: DesignSpec, x, p):
     # the D3 symmetry of the platform: rows at the folded directions stand for all directions
     poses = [(0.0, 0.0)] + [(al, sg * spec.tilt_limit_rad) for al in spec.row_alphas_rad
                             for sg in (1.0, -1.0)]
-    for al, phi in poses:
+    def wind_vector(al):
+        return np.array([-math.sin(al), math.cos(al)])
+
+    length_legs = symmetry.distinct_legs(group, [(phi * wind_vector(al),) for al, phi in poses])
+    force_legs = symmetry.distinct_legs(group, [(phi * wind_vector(al), wind_vector(al))
+                                                for al, phi in poses])
+    for (al, phi), legs_l, legs_f in zip(poses, length_legs, force_legs, strict=True):
         R = tilt_rotation(al, phi)
         pos = dm.tilt_position_m(H, pivot, R)
         J, L = dm.jacobian_and_lengths(a, b, pos, R, k.home_yaw_rad)
@@ -374,24 +386,27 @@ def build_expressions(spec: DesignSpec, x, p):
         w = _wrench(f_aero + weight, Lm * axis, f_aero, l_cm * axis, weight)
         f = dm.leg_forces_N(J, w)
         tag = f"pose alpha {math.degrees(al):.0f} deg, tilt {math.degrees(phi):+.1f} deg"
-        for i in range(6):
+        for i in legs_l:
             rows.add(f"{tag}: leg {i + 1} length", L[i], "leg_length_min_m",
                      "leg_length_max_m", "m", 1.0)
             # by the margin inside: the sampled directions miss the peaks between them
             rows.add(f"{tag}: leg {i + 1} within the cylinder's closed and open lengths",
                      ca.vertcat(L[i] - L_closed, L_open - L[i]), "leg_sampling_margin_m",
                      ca.inf, "m", 1.0, sides=(" (closed side)", " (open side)"))
+        for i in legs_f:
             rows.add(f"{tag}: leg {i + 1} force within static envelope",
                      ca.vertcat(f[i] - F_qs, -f[i] - F_qs), -ca.inf, 0.0, "N", _FORCE_ROW_N)
     q_surv = 0.5 * rho * dm.wind_at_height_m_s(v_surv, z_sail, k) ** 2
     f_fold = gamma * q_surv * k.folded_drag_coefficient * k.folded_area_fraction * area
-    for al in spec.row_alphas_rad:
+    survival_legs = symmetry.distinct_legs(group, [(wind_vector(al),)
+                                                   for al in spec.row_alphas_rad])
+    for al, legs in zip(spec.row_alphas_rad, survival_legs, strict=True):
         down = ca.DM([-math.sin(al), math.cos(al), 0.0])
         f_s = f_fold * down
         w = _wrench(f_s + weight, Lm * ca.DM([0, 0, 1.0]), f_s, l_cm * ca.DM([0, 0, 1.0]),
                     weight)
         f = dm.leg_forces_N(J0, w)
-        for i in range(6):
+        for i in legs:
             rows.add(f"survival, sail folded, wind from {math.degrees(al):.0f} deg: leg {i + 1} "
                      "force within design force", ca.vertcat(f[i] - F_des, -f[i] - F_des),
                      -ca.inf, 0.0, "N", _FORCE_ROW_N)
