@@ -63,7 +63,7 @@ def _bench_design(quick: bool) -> dict:
     spec = max(specs, key=lambda s: s.n_sails)
     return bench_design(spec, params, limits, bounds, start,
                         bin_counts=(5, 10) if quick else (5, 10, 20, 40),
-                        n_extra_starts=0 if quick else 2)
+                        n_extra_starts=0 if quick else 6)
 
 
 @benchmark("periodic_design_ipopt_vs_slsqp")
