@@ -322,3 +322,42 @@ def test_slow_actuator_lengthens_the_period():
     for j in range(SMALL.n_bins):
         u = sol.x[nb + 3 * j + 1]
         assert sol.outputs["period_s"] >= math.pi * (u - K.vented_windage) / 0.5 * (1 - 1e-6)
+
+
+def test_quasi_static_multistart_keeps_the_best_and_reproduces_its_first_start(small_solution):
+    """n_starts runs the quasi-static NLP from the study's start and from perturbed start designs:
+    start 1 is exactly the single-start solve (same start, same solver), the kept end is the
+    best converged objective of all starts, and every start's stages are listed."""
+    multi = dn.solve_design(SMALL, PARAMS, LIMITS, BOUNDS, START, n_starts=3)
+    assert len(multi.starts) == 3 and sum(s["kept"] for s in multi.starts) == 1
+    assert multi.starts[0]["objective"] == small_solution.objective_value
+    best = max(s["objective"] for s in multi.starts if s["objective"] is not None)
+    assert multi.objective_value == best
+    objectives = [s["objective"] for s in multi.starts]
+    assert [s["kept"] for s in multi.starts].index(True) == objectives.index(best)
+    assert {st["stage"].split(":")[0] for st in multi.stages} == {"start 1", "start 2",
+                                                                  "start 3"}
+
+
+def test_n_starts_moved_out_of_periodic_is_named():
+    """The old place of n_starts gets an error that says where it went, not a bare unknown key."""
+    with pytest.raises(StudyInputError, match="n_starts moved out of periodic"):
+        parse_study_dict(_study(periodic={"n_starts": 3}))
+    with pytest.raises(StudyInputError, match="n_starts"):
+        parse_study_dict(_study(n_starts=9))
+
+
+def test_report_lists_each_start_relative_to_the_kept_one():
+    """The report's starts table gives each start's objective relative to the kept one, so a
+    reader sees at a glance whether the starts agree (≈1e-12) or found other optima."""
+    from sailopt.reports.document import report_markdown
+
+    result = {"kind": "design", "status": "feasible", "starts": [
+        {"start": 1, "status": "Solve_Succeeded", "objective": 2.0e8, "unit": "J", "kept": False},
+        {"start": 2, "status": "Solve_Succeeded", "objective": 2.5e8, "unit": "J", "kept": True},
+        {"start": 3, "status": "Maximum_Iterations_Exceeded", "objective": None, "unit": "J",
+         "kept": False}]}
+    text = report_markdown(result, {})
+    assert "| 1 | Solve_Succeeded | 2e+08 | J | -2.00e-01 |  |" in text
+    assert "| 2 | Solve_Succeeded | 2.5e+08 | J | 0.00e+00 | yes |" in text
+    assert "| 3 | Maximum_Iterations_Exceeded |" in text

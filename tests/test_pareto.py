@@ -84,3 +84,23 @@ def test_resume_recomputes_only_missing_points(warm_run, tmp_path):
     res = dict(res)
     res.pop("run")
     assert again == res
+
+
+def test_cold_point_runs_every_start_and_keeps_the_best(tmp_path):
+    """n_starts applies to a chain's cold solves: the first point with three start designs
+    counts the iterations of all three and is at least as good as the single-start point (its
+    first start is that very solve)."""
+    from sailopt.config.loader import load_study
+    from sailopt.problems import design_nlp as dn
+    from sailopt.problems.pareto import epsilon_chain
+    from sailopt.studies.design import problem_inputs
+
+    study = load_study(_small(tmp_path, n_points=2))
+    specs, params, limits, bounds, start = problem_inputs(study)
+    spec = max(specs, key=lambda s: s.n_sails)
+    one = epsilon_chain(spec, params, limits, bounds, start, [3000.0])[0]
+    three = epsilon_chain(spec, params, limits, bounds, start, [3000.0], n_starts=3)[0]
+    assert one.ok and three.ok and not three.warm
+    assert three.aep_J >= one.aep_J * (1 - 1e-9)
+    single = dn.solve_design(spec, params, limits | {"cost_budget": 3000.0}, bounds, start)
+    assert three.iterations > one.iterations == sum(st["iterations"] for st in single.stages)

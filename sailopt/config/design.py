@@ -151,10 +151,14 @@ class PeriodicModelConfig(Strict):
     floquet_radius_max: Annotated[float, Field(gt=0, lt=1, allow_inf_nan=False)] = 0.97
     """Bound on the Floquet multipliers of every orbit in the NLP (its collocated variational
     equation); below the certificate's 1 − 1e-3 by a margin for the discretisation error."""
-    n_starts: Annotated[int, Field(ge=1, le=8)] = 1
-    """Homotopies run: from the study's start and from ``n_starts − 1`` start designs with every
-    value scaled by a factor in [0.9, 1.1] (fixed seed); the best converged optimum is kept and
-    every start's AEP reported (the periodic NLP is non-convex: its optimum is local)."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _moved(cls, data):
+        if isinstance(data, dict) and "n_starts" in data:
+            raise ValueError("n_starts moved out of periodic: set the study's top-level n_starts "
+                             "(1 to 8), which now applies to both power models")
+        return data
 
     @model_validator(mode="after")
     def _period(self):
@@ -179,6 +183,13 @@ class DesignStudyFields(Strict):
     """"quasi_static": the seeds' energy-balance cycle; "periodic": each bin's orbit of the
     tilt dynamics by collocation, started from the quasi-static optimum."""
     periodic: PeriodicModelConfig = PeriodicModelConfig()
+    n_starts: Annotated[int, Field(ge=1, le=8)] = 1
+    """Start designs per NLP: the study's start and ``n_starts − 1`` designs with every value
+    scaled by a factor in [0.9, 1.1] (fixed seed). From each the whole solve runs (quasi-static:
+    the NLP with its relaxed-rating fallback; periodic: the homotopy); the best converged optimum
+    is kept and every start's end reported (the NLPs are non-convex: their optima are local). In
+    a ``pareto`` study it applies to the cold solves (the chain's first point, failed warm
+    ones)."""
     bins: WindBins = WindBins()
     bounds: DesignBounds = DesignBounds()
     start: DesignStart = DesignStart()

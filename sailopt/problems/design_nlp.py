@@ -726,17 +726,14 @@ def qs_spec(spec: DesignSpec) -> DesignSpec:
     return replace(spec, power_model="quasi_static")
 
 
-def _periodic_multistart(spec, params, limits, bounds, design0, n_starts) -> DesignSolution:
-    """The periodic homotopy from each start design (solve_design); the best converged end."""
+def _multistart(spec, params, limits, bounds, design0, n_starts, relax_force) -> DesignSolution:
+    """The whole solve (:func:`_solve_one`) from each start design; the best converged end."""
     if isinstance(n_starts, bool) or not isinstance(n_starts, int) or n_starts < 1:
         raise ValueError(f"n_starts must be an integer >= 1, got {n_starts!r}")
     ends, rows = [], []
     for k, design in enumerate(perturbed_designs(design0, n_starts - 1)):
         stages: list = []
-        end = _solve_periodic(spec, params, limits, bounds, design, stages)
-        if end.ok:
-            tighten_leg_rate_bound(design_nlp(spec), end, params)
-        end.quasi_static = stages[0][1]
+        end = _solve_one(spec, params, limits, bounds, design, stages, relax_force)
         rows += _stage_rows(stages, "" if n_starts == 1 else f"start {k + 1}: ")
         ends.append(end)
     good = [e for e in ends if e.ok]
@@ -747,6 +744,36 @@ def _periodic_multistart(spec, params, limits, bounds, design0, n_starts) -> Des
     final.starts = [{"start": k + 1, "status": e.return_status,
                      "objective": e.objective_value if e.ok else None, "unit": unit,
                      "kept": e is final} for k, e in enumerate(ends)]
+    return final
+
+
+def _solve_one(spec, params, limits, bounds, design0, stages, relax_force) -> DesignSolution:
+    """One start: the periodic homotopy (:func:`_solve_periodic`), or the quasi-static NLP cold
+    from the start and, if IPOPT fails there, with the leg-force rating relaxed ×``relax_force``
+    first and then the real problem warm-started from that optimum. A converged end has its
+    flat directions settled (:func:`trim_windage`, :func:`tighten_leg_rate_bound`)."""
+    nlp = design_nlp(spec)
+    if spec.periodic:
+        final = _solve_periodic(spec, params, limits, bounds, design0, stages)
+        final.quasi_static = stages[0][1]
+        if final.ok:
+            tighten_leg_rate_bound(nlp, final, params)
+        return final
+    x0 = initial_guess(nlp, design0, params, bounds, limits)
+    final = nlp.solve(params, limits, bounds, x0)
+    stages.append(("cold start", final))
+    if not final.ok:
+        lo, hi = bounds["leg_force_design_N"]
+        relaxed = dict(bounds) | {"leg_force_design_N": (lo, hi * relax_force)}
+        first = nlp.solve(params, limits, relaxed, x0)
+        stages.append(("relaxed leg-force rating", first))
+        if first.ok:
+            final = nlp.solve(params, limits, bounds, first.x, first.lam_x, first.lam_g,
+                              warm=True)
+            stages.append(("warm start from the relaxed optimum", final))
+    if final.ok:
+        trim_windage(nlp, final, params)
+        tighten_leg_rate_bound(nlp, final, params)
     return final
 
 
@@ -833,32 +860,12 @@ def _stage_rows(stages, prefix: str = "") -> list[dict]:
 
 def solve_design(spec: DesignSpec, params, limits: dict, bounds: dict, design0: dict,
                  relax_force: float = 10.0, n_starts: int = 1) -> DesignSolution:
-    """Cold solve from the start; if IPOPT fails there, the homotopy: the leg-force rating relaxed
-    ×``relax_force`` first, then the real problem warm-started from that optimum. The periodic
-    model starts from the quasi-static optimum (:func:`_solve_periodic`), ``n_starts`` times:
-    from the study's start and from ``n_starts − 1`` perturbed start designs
-    (:func:`perturbed_designs`); the best converged end is kept, every start's end is listed in
+    """The design NLP of ``spec`` solved from ``n_starts`` start designs: the study's and
+    ``n_starts − 1`` perturbed ones (:func:`perturbed_designs`), each by :func:`_solve_one`
+    (quasi-static: cold, with the relaxed-rating homotopy as fallback; periodic: from the
+    quasi-static optimum). The best converged end is kept, every start's end is listed in
     ``starts`` and every stage of every start counts in ``stages``."""
-    if spec.periodic:
-        return _periodic_multistart(spec, params, limits, bounds, design0, n_starts)
-    nlp = design_nlp(spec)
-    x0 = initial_guess(nlp, design0, params, bounds, limits)
-    final = nlp.solve(params, limits, bounds, x0)
-    stages = [("cold start", final)]
-    if not final.ok:
-        lo, hi = bounds["leg_force_design_N"]
-        relaxed = dict(bounds) | {"leg_force_design_N": (lo, hi * relax_force)}
-        first = nlp.solve(params, limits, relaxed, x0)
-        stages.append(("relaxed leg-force rating", first))
-        if first.ok:
-            final = nlp.solve(params, limits, bounds, first.x, first.lam_x, first.lam_g,
-                              warm=True)
-            stages.append(("warm start from the relaxed optimum", final))
-    final.stages = _stage_rows(stages)
-    if final.ok and not spec.periodic:
-        trim_windage(nlp, final, params)
-        tighten_leg_rate_bound(nlp, final, params)
-    return final
+    return _multistart(spec, params, limits, bounds, design0, n_starts, relax_force)
 
 
 def tighten_leg_rate_bound(nlp: DesignNLP, sol: DesignSolution, params) -> None:
@@ -910,7 +917,7 @@ def trim_windage(nlp: DesignNLP, sol: DesignSolution, params) -> None:
 def best_over_sail_counts(specs: list[DesignSpec], params, limits, bounds, design0,
                           n_starts: int = 1):
     """Solve each n_sails and keep the best converged one ("aep": largest, else smallest);
-    returns (best or None, every solution). ``n_starts``: the periodic model's starts."""
+    returns (best or None, every solution). ``n_starts``: start designs per count."""
     sols = [solve_design(s, params, limits, bounds, design0, n_starts=n_starts) for s in specs]
     good = [s for s in sols if s.ok]
     if not good:

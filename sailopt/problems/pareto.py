@@ -72,11 +72,13 @@ def rows_hold(nlp: dn.DesignNLP, sol: dn.DesignSolution, rel_tol: float = 1e-6) 
 def epsilon_chain(spec: dn.DesignSpec, params, limits: dict, bounds: dict, design0: dict,
                   epsilons: list[float], limit_name: str = "cost_budget", warm: bool = True,
                   done: list[FrontPoint] | None = None,
-                  on_point: Callable[[FrontPoint], None] | None = None) -> list[FrontPoint]:
+                  on_point: Callable[[FrontPoint], None] | None = None,
+                  n_starts: int = 1) -> list[FrontPoint]:
     """Solve the NLP of ``spec`` for ``limits[limit_name] = ε`` over ``epsilons`` in order.
     ``warm``: each point starts from the previous converged point (x, λ_x, λ_g and IPOPT's warm
     start); a warm solve that fails is retried cold (its iterations count too). ``done``: points
-    already computed (a resumed chain continues after them)."""
+    already computed (a resumed chain continues after them). ``n_starts``: start designs of
+    each cold solve (:func:`design_nlp.solve_design`)."""
     nlp = dn.design_nlp(spec)
     points = list(done or [])
     last = next((p for p in reversed(points) if p.ok), None)
@@ -91,7 +93,7 @@ def epsilon_chain(spec: dn.DesignSpec, params, limits: dict, bounds: dict, desig
                 dn.trim_windage(nlp, sol, params)
                 dn.tighten_leg_rate_bound(nlp, sol, params)
         if sol is None or not sol.ok:
-            cold = dn.solve_design(spec, params, lim, bounds, design0)
+            cold = dn.solve_design(spec, params, lim, bounds, design0, n_starts=n_starts)
             iters += sum(st["iterations"] for st in cold.stages)
             sol, used_warm = cold, False
         # a point whose rows do not hold after the post-solve trim is not a result

@@ -86,12 +86,19 @@ def _sections(result: dict) -> list[tuple[str, list[str], list[list[str]]]]:
                        ["claim", "source", "paper", "as printed", "consistent", "unit", "verdict"],
                        [[c["claim"], c["source"], _fmt(c["paper"]), _fmt(c["sailopt_as_printed"]),
                          _fmt(c["consistent_model"]), c["unit"], c["verdict"]] for c in claims]))
-    starts = result.get("periodic_starts")
-    if starts:
-        out.append(("Periodic homotopy starts (the optimum is local: one row per start)",
-                    ["start", "IPOPT status", "objective", "unit", "kept"],
+    starts = result.get("starts")
+    if starts and len(starts) > 1:
+        kept = next(st["objective"] for st in starts if st["kept"])
+
+        def below_kept(value):
+            # relative, so that starts that reached the same optimum read as ~1e-12
+            return "" if value is None or not kept else f"{(value - kept) / abs(kept):.2e}"
+
+        out.append(("Starts (the optimum is local: one row per start design)",
+                    ["start", "IPOPT status", "objective", "unit", "relative to kept", "kept"],
                     [[str(st["start"]), st["status"], _fmt(st["objective"]), st["unit"],
-                      "yes" if st["kept"] else ""] for st in starts]))
+                      below_kept(st["objective"]), "yes" if st["kept"] else ""]
+                     for st in starts]))
     solver = result.get("solver", {})
     out.append(("Solver", ["item", "value"], [[k, _fmt(v)] for k, v in solver.items()]))
     return out

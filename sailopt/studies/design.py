@@ -130,7 +130,7 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
     specs, params, limits, bounds, start = problem_inputs(study)
     with build.section("design"):
         best, sols = dn.best_over_sail_counts(specs, params, limits, bounds, start,
-                                              n_starts=study.periodic.n_starts)
+                                              n_starts=study.n_starts)
     shown = best or min(sols, key=lambda s: sum(e for _, e in s.violations()))
     spec = specs[[s.n_sails for s in sols].index(shown.n_sails)]
     rho = params[0]
@@ -202,15 +202,15 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
         "sensitivities": do.folded_sensitivities(shown.sensitivities)[:40],
         "audit": audit, "solver": solver, "versions": versions(), "status": status,
         "full_model_at_rest": rest, "flags": flags}
+    if shown.starts:
+        # every start's end: the spread shows how local the kept optimum is
+        result["starts"] = shown.starts
     if spec.periodic:
         qs = shown.quasi_static
         result["orbits"] = orbit_list
         result["quasi_static"] = {"status": qs.return_status, "aep_J": qs.outputs["aep_J"],
                                   "power_per_bin_W": list(qs.outputs["power_W"])}
         kpis["aep_quasi_static_kWh"] = qs.outputs["aep_J"] / _KWH_J
-        if shown.starts:
-            # every homotopy's end: the spread shows how local the kept optimum is
-            result["periodic_starts"] = shown.starts
         bundle = ResultBundle(result=result)
         bundle.add_table("power_per_bin", *do.orbit_table(
             orbit_list, qs.outputs["power_W"], out["drag_bound_W"], out["wind_at_sail_m_s"]))

@@ -69,7 +69,7 @@ def pareto_chain(payload: dict, base_dir: Path | None = None, store: Path | None
 
     done_and_new = list(done)
     epsilon_chain(spec, params, limits, bounds, start, study.pareto.values(),
-                  study.pareto.limit, study.pareto.warm_start, done, keep)
+                  study.pareto.limit, study.pareto.warm_start, done, keep, study.n_starts)
     return {"points": [p.to_dict() for p in done_and_new]}
 
 
