@@ -361,3 +361,36 @@ def test_report_lists_each_start_relative_to_the_kept_one():
     assert "| 1 | Solve_Succeeded | 2e+08 | J | -2.00e-01 |  |" in text
     assert "| 2 | Solve_Succeeded | 2.5e+08 | J | 0.00e+00 | yes |" in text
     assert "| 3 | Maximum_Iterations_Exceeded |" in text
+
+
+def test_starts_on_dask_workers_give_the_serial_result(tmp_path):
+    """Reproducibility across execution: a design study's starts solved on two Dask workers (each
+    start a pure function of its payload, the solution sent back exactly) give the same
+    result.json as the serial run, and their point files let a resumed run reuse every start."""
+    import yaml
+
+    path = tmp_path / "multi.yaml"
+    path.write_text(yaml.safe_dump(_study(n_starts=3)))
+    serial, dask = tmp_path / "serial", tmp_path / "dask"
+    assert main(["run", str(path), "--out", str(serial), "--quiet"]) == 0
+    assert main(["run", str(path), "--out", str(dask), "--quiet", "--workers", "2"]) == 0
+    a, b = (json.loads((d / "result.json").read_text()) for d in (serial, dask))
+    for r in (a, b):
+        r.pop("run")
+    assert a == b and len(a["starts"]) == 3
+    assert len(list((dask / "points").glob("design-start-*.json"))) == 3
+
+
+def test_solution_round_trip_is_exact(small_solution):
+    """DesignSolution.to_dict / from_dict through JSON keep every number bit for bit, the
+    infinite row bounds included (portable encoding)."""
+    from sailopt.studies.results import to_json_text
+
+    back = dn.DesignSolution.from_dict(json.loads(to_json_text(small_solution.to_dict())))
+    assert back.objective_value == small_solution.objective_value
+    assert np.array_equal(back.x, small_solution.x) and np.array_equal(back.lam_g,
+                                                                       small_solution.lam_g)
+    assert back.rows == small_solution.rows
+    assert any(math.isinf(r[2]) for r in back.rows)
+    for k, v in small_solution.outputs.items():
+        assert np.array_equal(np.asarray(back.outputs[k]), np.asarray(v)), k

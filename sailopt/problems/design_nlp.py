@@ -19,7 +19,9 @@ from __future__ import annotations
 import math
 import re
 import time
-from dataclasses import dataclass, field, replace
+from collections.abc import Callable
+from dataclasses import dataclass, field, fields, replace
+from functools import partial
 
 import casadi as ca
 import numpy as np
@@ -35,6 +37,7 @@ from sailopt.physics.rotations import tilt_rotation
 
 from . import design_model as dm
 from . import design_periodic as dp
+from . import portable
 
 # name, unit, nominal value (the scale of the NLP variable)
 DESIGN_VARIABLES = (
@@ -171,7 +174,7 @@ class DesignSolution:
     n_sails: int = 1
     history: dict = field(default_factory=dict)  # IPOPT per-iteration obj, inf_pr, inf_du
     quasi_static: DesignSolution | None = None  # periodic model: the homotopy's first stage
-    starts: list[dict] = field(default_factory=list)  # periodic multi-start: every start's end
+    starts: list[dict] = field(default_factory=list)  # multi-start: every start's end
 
     @property
     def ok(self) -> bool:
@@ -179,6 +182,20 @@ class DesignSolution:
 
     def value(self, name: str) -> float:
         return float(self.x[self.x_names.index(name)])
+
+    def to_dict(self) -> dict:
+        """JSON-safe and exact (:mod:`portable`): a start solved on a Dask worker or stored as
+        a point file comes back as the same solution (:meth:`from_dict`)."""
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        out["quasi_static"] = None if self.quasi_static is None else self.quasi_static.to_dict()
+        return portable.encode(out)
+
+    @classmethod
+    def from_dict(cls, data: dict) -> DesignSolution:
+        d = portable.decode(data)
+        d["rows"] = [tuple(r) for r in d["rows"]]
+        qs = d.pop("quasi_static")
+        return cls(**d, quasi_static=None if qs is None else cls.from_dict(qs))
 
     def violations(self, tol: float = 1e-6) -> list[tuple[str, float]]:
         """(name, violation in the row's unit), largest relative first."""
@@ -726,20 +743,31 @@ def qs_spec(spec: DesignSpec) -> DesignSpec:
     return replace(spec, power_model="quasi_static")
 
 
-def _multistart(spec, params, limits, bounds, design0, n_starts, relax_force) -> DesignSolution:
-    """The whole solve (:func:`_solve_one`) from each start design; the best converged end."""
+def start_designs(design0: dict, n_starts: int) -> list[dict]:
+    """The ``n_starts`` start designs of a multi-start: ``design0`` and n − 1 perturbed ones."""
     if isinstance(n_starts, bool) or not isinstance(n_starts, int) or n_starts < 1:
         raise ValueError(f"n_starts must be an integer >= 1, got {n_starts!r}")
-    ends, rows = [], []
-    for k, design in enumerate(perturbed_designs(design0, n_starts - 1)):
-        stages: list = []
-        end = _solve_one(spec, params, limits, bounds, design, stages, relax_force)
-        rows += _stage_rows(stages, "" if n_starts == 1 else f"start {k + 1}: ")
-        ends.append(end)
+    return perturbed_designs(design0, n_starts - 1)
+
+
+def solve_start(spec: DesignSpec, params, limits: dict, bounds: dict, design: dict,
+                relax_force: float = 10.0) -> DesignSolution:
+    """One start's whole solve (:func:`_solve_one`), its stages in ``stages``."""
+    stages: list = []
+    end = _solve_one(spec, params, limits, bounds, design, stages, relax_force)
+    end.stages = _stage_rows(stages)
+    return end
+
+
+def keep_best_start(spec: DesignSpec, ends: list[DesignSolution]) -> DesignSolution:
+    """The best converged end of a multi-start ("aep": largest, else smallest; the first start
+    when none converged), with every start listed in ``starts`` and every start's stages."""
     good = [e for e in ends if e.ok]
     sign = 1.0 if spec.objective == "aep" else -1.0
     final = max(good, key=lambda e: sign * e.objective_value) if good else ends[0]
-    final.stages = rows
+    if len(ends) > 1:
+        final.stages = [dict(row, stage=f"start {k + 1}: {row['stage']}")
+                        for k, e in enumerate(ends) for row in e.stages]
     unit = OBJECTIVE_UNITS[spec.objective]
     final.starts = [{"start": k + 1, "status": e.return_status,
                      "objective": e.objective_value if e.ok else None, "unit": unit,
@@ -859,13 +887,20 @@ def _stage_rows(stages, prefix: str = "") -> list[dict]:
 
 
 def solve_design(spec: DesignSpec, params, limits: dict, bounds: dict, design0: dict,
-                 relax_force: float = 10.0, n_starts: int = 1) -> DesignSolution:
-    """The design NLP of ``spec`` solved from ``n_starts`` start designs: the study's and
-    ``n_starts − 1`` perturbed ones (:func:`perturbed_designs`), each by :func:`_solve_one`
-    (quasi-static: cold, with the relaxed-rating homotopy as fallback; periodic: from the
-    quasi-static optimum). The best converged end is kept, every start's end is listed in
-    ``starts`` and every stage of every start counts in ``stages``."""
-    return _multistart(spec, params, limits, bounds, design0, n_starts, relax_force)
+                 relax_force: float = 10.0, n_starts: int = 1,
+                 map_starts: Callable[[list[dict]], list[DesignSolution]] | None = None
+                 ) -> DesignSolution:
+    """The design NLP of ``spec`` solved from ``n_starts`` start designs (:func:`start_designs`),
+    each by :func:`solve_start` (quasi-static: cold, with the relaxed-rating homotopy as
+    fallback; periodic: from the quasi-static optimum), the best end kept
+    (:func:`keep_best_start`). ``map_starts`` (designs → ends, in order) lets a caller solve the
+    starts elsewhere, e.g. on Dask workers; by default they run here, one after another."""
+    designs = start_designs(design0, n_starts)
+    if map_starts is None:
+        ends = [solve_start(spec, params, limits, bounds, d, relax_force) for d in designs]
+    else:
+        ends = map_starts(designs)
+    return keep_best_start(spec, ends)
 
 
 def tighten_leg_rate_bound(nlp: DesignNLP, sol: DesignSolution, params) -> None:
@@ -915,10 +950,13 @@ def trim_windage(nlp: DesignNLP, sol: DesignSolution, params) -> None:
 
 
 def best_over_sail_counts(specs: list[DesignSpec], params, limits, bounds, design0,
-                          n_starts: int = 1):
+                          n_starts: int = 1, map_starts=None):
     """Solve each n_sails and keep the best converged one ("aep": largest, else smallest);
-    returns (best or None, every solution). ``n_starts``: start designs per count."""
-    sols = [solve_design(s, params, limits, bounds, design0, n_starts=n_starts) for s in specs]
+    returns (best or None, every solution). ``n_starts``: start designs per count;
+    ``map_starts(spec, designs)``: where the starts run (:func:`solve_design`)."""
+    sols = [solve_design(s, params, limits, bounds, design0, n_starts=n_starts,
+                         map_starts=None if map_starts is None else partial(map_starts, s))
+            for s in specs]
     good = [s for s in sols if s.ok]
     if not good:
         return None, sols

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from ..config.loader import parse_study_dict
 from ..config.studies import DesignStudy
 from ..physics import platform as pf
 from ..physics import wind
@@ -18,6 +19,7 @@ from ..problems.audit import audit_power, audit_summary, format_audit
 from . import build
 from . import design_orbits as do
 from .design_full_model import rest_check
+from .points import Execution, run_points
 from .registry import StudyOutcome, register
 from .results import ResultBundle, constraint, quantity, versions
 
@@ -125,12 +127,40 @@ def _aep_shares(study, spec, out) -> list[float]:
     return shares
 
 
+def design_start(payload: dict) -> dict:
+    """One start design's whole solve for one sail count (a pure function of the payload, so a
+    Dask worker, a resumed run and a serial run give the same solution)."""
+    study = parse_study_dict(payload["study"], "design start")
+    specs, params, limits, bounds, _ = problem_inputs(study)
+    (spec,) = [s for s in specs if s.n_sails == int(payload["n_sails"])]
+    return dn.solve_start(spec, params, limits, bounds, payload["design"]).to_dict()
+
+
+def _start_mapper(study: DesignStudy, ex: Execution):
+    """With ``--workers`` or ``--scheduler`` and more than one start, the starts of each sail
+    count run as Dask points (stored as they finish, so ``--resume`` redoes only missing ones);
+    otherwise None: they run here, one after another."""
+    if study.n_starts == 1 or not (ex.workers or ex.scheduler):
+        return None
+    study_json = study.model_dump(mode="json")
+
+    def run(spec: dn.DesignSpec, designs: list[dict]) -> list[dn.DesignSolution]:
+        payloads = [{"study": study_json, "n_sails": spec.n_sails,
+                     "design": {k: float(v) for k, v in d.items()}} for d in designs]
+        done = run_points("design-start", payloads, design_start, ex)
+        return [dn.DesignSolution.from_dict(r) for r in done.results]
+
+    return run
+
+
 def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = False,
-               **_options):
+               execution: Execution | None = None, **_options):
+    ex = execution or Execution(quiet=quiet)
     specs, params, limits, bounds, start = problem_inputs(study)
     with build.section("design"):
         best, sols = dn.best_over_sail_counts(specs, params, limits, bounds, start,
-                                              n_starts=study.n_starts)
+                                              n_starts=study.n_starts,
+                                              map_starts=_start_mapper(study, ex))
     shown = best or min(sols, key=lambda s: sum(e for _, e in s.violations()))
     spec = specs[[s.n_sails for s in sols].index(shown.n_sails)]
     rho = params[0]

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import __version__
+from .. import BLAS_THREAD_VARIABLES, __version__
 
 _SAFE_NAME = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.")
 
@@ -31,7 +31,8 @@ def versions() -> dict[str, str]:
     import casadi
 
     return {"sailopt": __version__, "casadi": casadi.__version__, "numpy": np.__version__,
-            "python": platform.python_version()}
+            "python": platform.python_version()} | {
+                name.lower(): os.environ.get(name, "") for name in BLAS_THREAD_VARIABLES}
 
 
 def _clean(obj: Any, where: str, bad: list[str]) -> Any:
