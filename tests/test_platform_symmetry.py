@@ -15,15 +15,21 @@ from sailopt.problems import design_nlp as dn
 WEIGHT_N, MAST_M, L_CM_M = 4.0e3, 9.0, 3.0
 
 
-def sorted_legs(geom, alpha, phi, pivot):
-    """Sorted leg lengths (m) and forces (N) at a tilt φ toward α with a wind load from α."""
+def unsorted_legs(geom, alpha, phi, pivot):
+    """Leg lengths (m) and forces (N), in leg order, at a tilt φ toward α, wind load from α."""
     p, R = pf.tilt_pose(geom, alpha, phi, pivot)
     wind = np.array([-math.sin(alpha), math.cos(alpha), 0.0]) * 1.3e3 + np.array([0, 0, 600.0])
     weight = np.array([0.0, 0.0, -WEIGHT_N])
     axis = R[:, 2]
     wrench = np.concatenate([wind + weight, np.cross(MAST_M * axis, wind)
                              + np.cross(L_CM_M * axis, weight)])
-    return np.sort(pf.leg_lengths_m(geom, p, R)), np.sort(pf.leg_forces_N(geom, p, R, wrench))
+    return pf.leg_lengths_m(geom, p, R), pf.leg_forces_N(geom, p, R, wrench)
+
+
+def sorted_legs(geom, alpha, phi, pivot):
+    """Sorted leg lengths (m) and forces (N) at a tilt φ toward α with a wind load from α."""
+    lengths, forces = unsorted_legs(geom, alpha, phi, pivot)
+    return np.sort(lengths), np.sort(forces)
 
 
 @pytest.mark.parametrize("a, b, H, pivot", [(1.1, 1.7, 1.3, -0.7), (2.0, 1.0, 2.0, 0.4),
@@ -60,17 +66,6 @@ def test_row_directions_are_the_folded_samples(n_alpha, expected_deg):
     spec = dn.DesignSpec(n_sails=1, bin_speeds_m_s=(3.0, 4.0), tilt_limit_rad=0.17,
                          n_alpha=n_alpha)
     np.testing.assert_allclose(np.degrees(spec.row_alphas_rad), expected_deg, atol=1e-9)
-
-
-def unsorted_legs(geom, alpha, phi, pivot):
-    """Leg lengths (m) and forces (N), in leg order, at a tilt φ toward α, wind load from α."""
-    p, R = pf.tilt_pose(geom, alpha, phi, pivot)
-    wind = np.array([-math.sin(alpha), math.cos(alpha), 0.0]) * 1.3e3 + np.array([0, 0, 600.0])
-    weight = np.array([0.0, 0.0, -WEIGHT_N])
-    axis = R[:, 2]
-    wrench = np.concatenate([wind + weight, np.cross(MAST_M * axis, wind)
-                             + np.cross(L_CM_M * axis, weight)])
-    return pf.leg_lengths_m(geom, p, R), pf.leg_forces_N(geom, p, R, wrench)
 
 
 def test_group_orders():
