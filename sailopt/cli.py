@@ -31,6 +31,7 @@ def _cmd_validate(args) -> int:
 
 def _cmd_run(args) -> int:
     from .config.loader import load_study
+    from .studies.ownership import OutputLock, check_output_folder
     from .studies.points import Execution
     from .studies.registry import runner_for, study_dir
     from .studies.results import run_info, write_bundle
@@ -40,23 +41,24 @@ def _cmd_run(args) -> int:
     if args.workers is not None and args.scheduler:
         raise StudyInputError("--workers and --scheduler: give one of them, not both")
     study = load_study(args.study)
-    out = Path(args.out) if args.out else Path("results") / study.name
-    try:  # an unusable output folder is found before the study runs, not after
-        if out.exists() and not out.is_dir():
-            raise StudyInputError(f"--out: {str(out)!r} exists and is not a folder")
-        out.resolve().parent.mkdir(parents=True, exist_ok=True)
+    # an unusable or foreign output folder is refused before the study runs, not after
+    out = check_output_folder(args.out if args.out else Path("results") / study.name,
+                              study_path=args.study)
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise StudyInputError(f"--out: cannot use {str(out)!r} ({exc.strerror})") from None
-    ex = Execution(out_dir=out.resolve(), resume=args.resume, workers=args.workers,
-                   scheduler=args.scheduler, quiet=args.quiet)
-    t0 = time.perf_counter()
-    outcome = runner_for(study.kind)(study, base_dir=study_dir(args.study), quiet=args.quiet,
-                                     execution=ex)
-    outcome.bundle.result["run"] = run_info(time.perf_counter() - t0) | outcome.run_notes
-    from .reports.document import report_files
+        raise StudyInputError(f"cannot use {str(out)!r} ({exc.strerror})", "--out") from None
+    with OutputLock(out):
+        ex = Execution(out_dir=out, resume=args.resume, workers=args.workers,
+                       scheduler=args.scheduler, quiet=args.quiet)
+        t0 = time.perf_counter()
+        outcome = runner_for(study.kind)(study, base_dir=study_dir(args.study), quiet=args.quiet,
+                                         execution=ex)
+        outcome.bundle.result["run"] = run_info(time.perf_counter() - t0) | outcome.run_notes
+        from .reports.document import report_files
 
-    outcome.bundle.files.update(report_files(outcome.bundle.result, outcome.bundle.tables))
-    written = write_bundle(out, outcome.bundle)
+        outcome.bundle.files.update(report_files(outcome.bundle.result, outcome.bundle.tables))
+        written = write_bundle(out, outcome.bundle)
     print(outcome.summary)
     print(f"result written to {written}")
     if not outcome.ok:
@@ -70,12 +72,18 @@ def _cmd_report(args) -> int:
     import json
 
     from .reports.document import regenerate_report
+    from .studies.ownership import MARKER_NAME, OutputLock, is_owned
 
     d = Path(args.result_dir)
+    if not is_owned(d):
+        raise StudyInputError(f"not a result folder written by sailopt (no {MARKER_NAME} marker, "
+                              "or a symbolic link); sailopt writes reports only into its own "
+                              "result folders", str(d))
     if not (d / "result.json").is_file():
         raise StudyInputError("no result.json in this folder", str(d))
     try:
-        written = regenerate_report(d)
+        with OutputLock(d.resolve(), option=str(d)):
+            written = regenerate_report(d)
     except (json.JSONDecodeError, KeyError, ValueError, TypeError, AttributeError,
             IndexError) as exc:
         raise StudyInputError(f"result.json is not a usable sailopt result ({exc!r})",
@@ -89,6 +97,15 @@ def _cmd_regenerate(args) -> int:
     studies = sorted(Path(args.studies).glob("*.yaml"))
     if not studies:
         raise StudyInputError(f"--studies: no *.yaml study files in {args.studies!r}")
+    from .config.loader import load_study
+
+    names: dict[str, Path] = {}
+    for path in studies:  # every study is read first: a clash is refused before anything runs
+        name = load_study(path).name
+        if name in names:
+            raise StudyInputError(f"{path.name} and {names[name].name} both have name {name!r}; "
+                                  "each would replace the other's result", "--studies")
+        names[name] = path
     worst = 0
     for path in studies:
         ns = argparse.Namespace(study=str(path), out=None, quiet=True, resume=False,

@@ -26,7 +26,7 @@ def test_points_stored_and_resume_computes_only_missing(tmp_path):
     first = run_points("sq", payloads, square, Execution(out_dir=out, quiet=True))
     assert first.computed == 5 and [r["y"] for r in first.results] == [0, 1, 4, 9, 16]
     store = points_folder(out)
-    assert sorted(p.name for p in store.iterdir()) == sorted(f"{k}.json" for k in first.keys)
+    assert sorted(p.name for p in store.glob("*.json")) == sorted(f"{k}.json" for k in first.keys)
     (store / f"{point_key('sq', payloads[2])}.json").unlink()
     again = run_points("sq", payloads, square, Execution(out_dir=out, resume=True, quiet=True))
     assert again.computed == 1 and again.reused == 4 and again.results == first.results

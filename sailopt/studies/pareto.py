@@ -23,7 +23,7 @@ from .design import model_constants, problem_inputs
 from .design_full_model import rest_check
 from .points import Execution, run_points
 from .registry import StudyOutcome, register
-from .results import atomic_write_text, points_folder, quantity, to_json_text, versions
+from .results import atomic_write_text, points_store, quantity, to_json_text, versions
 
 _KWH_J = 3.6e6
 
@@ -89,7 +89,7 @@ def run_pareto(study: ParetoStudy, base_dir: Path | None = None, quiet: bool = F
     study_json = study.model_dump(mode="json")
     counts = sorted(set(study.n_sails))
     distributed = bool(ex.workers or ex.scheduler)
-    store = points_folder(ex.out_dir) if ex.out_dir is not None else None
+    store = points_store(ex.out_dir) if ex.out_dir is not None else None
     chains: dict[int, list[FrontPoint]] = {}
     reused = 0
     if distributed:

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import StudyInputError
-from .results import atomic_write_text, points_folder, to_json_text
+from .results import atomic_write_text, points_folder, points_store, to_json_text
 
 
 @dataclass(frozen=True)
@@ -95,7 +95,7 @@ def run_points(name: str, payloads: list[dict], fn: Callable[[dict], dict],
     keys = [point_key(name, p) for p in payloads]
     results: list[dict | None] = [None] * len(payloads)
     run = PointRun(results=[], keys=keys)
-    store = points_folder(ex.out_dir) if ex.out_dir is not None else None
+    store = points_store(ex.out_dir) if ex.out_dir is not None else None
     if ex.resume:
         for i, (k, p) in enumerate(zip(keys, payloads, strict=True)):
             results[i] = _existing(ex.out_dir, k, p)

@@ -23,6 +23,8 @@ from typing import Any
 import numpy as np
 
 from .. import BLAS_THREAD_VARIABLES, __version__
+from ..errors import StudyInputError
+from .ownership import MARKER_NAME, check_output_folder, hidden_sibling, is_owned, marker_text
 
 _SAFE_NAME = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.")
 
@@ -107,11 +109,14 @@ def atomic_write_text(path: Path, text: str) -> None:
 
 
 def write_bundle(out_dir: str | Path, bundle: ResultBundle) -> Path:
-    """Write ``bundle`` as the directory ``out_dir``, replacing any previous result atomically."""
-    out = Path(out_dir).resolve()
+    """Write ``bundle`` as the directory ``out_dir``, replacing a previous sailopt result
+    atomically; a folder sailopt did not write is refused (see :mod:`.ownership`)."""
+    out = check_output_folder(out_dir)
     out.parent.mkdir(parents=True, exist_ok=True)
     staging = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.tmp-"))
     try:
+        study_name = str(bundle.result.get("study", {}).get("name", out.name))
+        (staging / MARKER_NAME).write_text(marker_text(study_name), encoding="utf-8")
         (staging / "result.json").write_text(to_json_text(bundle.result), encoding="utf-8")
         for name, (header, rows) in bundle.tables.items():
             _check_name(name)
@@ -119,7 +124,7 @@ def write_bundle(out_dir: str | Path, bundle: ResultBundle) -> Path:
         for name, data in bundle.files.items():
             _check_name(name)
             (staging / name).write_bytes(data)
-        _keep_subfolders(out, staging)
+        _keep_points(out, staging)
         old = None
         if out.exists():
             old = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}.old-"))
@@ -127,7 +132,9 @@ def write_bundle(out_dir: str | Path, bundle: ResultBundle) -> Path:
         os.replace(staging, out)
         if old is not None:
             shutil.rmtree(old, ignore_errors=True)
-        shutil.rmtree(points_folder(out), ignore_errors=True)
+        running = points_folder(out)
+        if is_owned(running):
+            shutil.rmtree(running, ignore_errors=True)
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
         raise
@@ -137,17 +144,37 @@ def write_bundle(out_dir: str | Path, bundle: ResultBundle) -> Path:
 def points_folder(out_dir: Path) -> Path:
     """Where a multi-point study stores its finished points while it runs (hidden, beside the
     result folder)."""
-    out_dir = Path(out_dir)
-    return out_dir.parent / f".{out_dir.name}.points"
+    return hidden_sibling(Path(out_dir), "points")
 
 
-def _keep_subfolders(out: Path, staging: Path) -> None:
+def points_store(out_dir: Path) -> Path:
+    """The running study's points folder, created with sailopt's marker; a folder of that name
+    that sailopt did not write is refused, never written into."""
+    store = points_folder(out_dir)
+    if store.exists() and not is_owned(store) and (store.is_symlink() or any(store.iterdir())):
+        raise StudyInputError(f"{store.name!r} beside the result folder was not written by "
+                              "sailopt; move it away or give another --out", "--out")
+    if not store.exists():
+        store.mkdir(parents=True)
+        (store / MARKER_NAME).write_text(marker_text(Path(out_dir).name), encoding="utf-8")
+    return store
+
+
+def _keep_points(out: Path, staging: Path) -> None:
     """Per-point files of resumable studies: the running study's hidden folder, else the previous
-    result's ``points/``, become ``points/`` of the new result."""
+    result's ``points/``, become ``points/`` of the new result. Only regular point files are
+    copied, never through a symlink."""
     for source in (points_folder(out), out / "points"):
-        if source.is_dir():
-            shutil.copytree(source, staging / "points")
-            return
+        if source.is_symlink() or not source.is_dir():
+            continue
+        if source.parent == out.parent and not is_owned(source):
+            continue
+        target = staging / "points"
+        target.mkdir()
+        for f in sorted(source.iterdir()):
+            if f.suffix == ".json" and f.is_file() and not f.is_symlink():
+                shutil.copyfile(f, target / f.name, follow_symlinks=False)
+        return
 
 
 def run_info(wall_time_s: float) -> dict:
