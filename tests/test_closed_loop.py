@@ -7,11 +7,11 @@ import math
 import numpy as np
 import pytest
 
+from sailopt.bench.simulation import benchmark_station
 from sailopt.physics import wind as W
 from sailopt.problems.closed_loop import ClosedLoop, TiltGuard, wind_plane_tilt
-from sailopt.problems.preload_qp import DEFAULT_PRESCRIBED, PreloadQPConfig
+from sailopt.problems.preload import DEFAULT_PRESCRIBED, PreloadQPConfig
 from sailopt.problems.simulation import StationSimulator, in_phase_windage_law, static_equilibrium
-from sailopt.problems.simulation_bench import benchmark_station
 
 BASE = 0.15
 BETA = math.radians(10.5)

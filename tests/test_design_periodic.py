@@ -188,7 +188,7 @@ def test_certificate_fails_on_a_leg_force_above_its_design_force(periodic_result
 
 def test_slsqp_time_limit_is_reported_not_hidden():
     """The benchmark's SLSQP stopped by its time limit says so and returns the point reached."""
-    from sailopt.problems import design_bench as db
+    from sailopt.bench import design as db
     from sailopt.problems import design_nlp as dn
 
     spec = dn.DesignSpec(n_sails=1, bin_speeds_m_s=(4.0, 8.0), tilt_limit_rad=math.radians(10),
@@ -237,13 +237,13 @@ def test_tilt_aerodynamics_is_the_3d_model_restricted_to_the_wind_plane(phi, rat
     gives about the mass centre, along the tilt axis, the tilt model's moment M_a(φ, φ̇, u)."""
     from dataclasses import replace
 
+    from sailopt.bench.simulation import benchmark_station
     from sailopt.physics.dynamics import (
         aerodynamic_load,
         mass_centre_arm_m,
         motion_from_state,
         state_vector,
     )
-    from sailopt.problems.simulation_bench import benchmark_station
 
     model = replace(benchmark_station(), shear_exponent=0.0)  # the tilt model's uniform wind
     V, u = 7.0, 0.8

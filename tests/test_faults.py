@@ -60,7 +60,7 @@ def test_infeasible_qp_request_is_flagged_not_raised():
     """A return moment far beyond what the preload stroke can give: least-violation answer with
     the infeasible status, inside the box."""
     from sailopt.physics.platform import PlatformGeometry
-    from sailopt.problems.preload_qp import PreloadQPConfig, PreloadQPFast, build_preload_qp
+    from sailopt.problems.preload import PreloadQPConfig, PreloadQPFast, build_preload_qp
 
     geom = PlatformGeometry.octahedral(1.2, 2.0, 1.0)
     cfg = PreloadQPConfig(stiffness_N_m=4e4, l_max_m=0.3)

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
+from sailopt.bench.simulation import benchmark_station
 from sailopt.errors import NotConvergedError
 from sailopt.physics import planar as P
 from sailopt.physics.dynamics import controls_vector, powers
@@ -21,7 +22,6 @@ from sailopt.problems.periodic import (
     station_cycle_dynamics,
 )
 from sailopt.problems.simulation import in_phase_windage_law, simulate_planar
-from sailopt.problems.simulation_bench import benchmark_station
 
 # forced mass–spring–damper: m ẍ + (b + c) ẋ + k x = F0 sin ωt, c the PTO damping (design d[0])
 MASS, STIFF, PARASITIC, FORCE, OMEGA = 2.0, 50.0, 0.5, 3.0, 3.0

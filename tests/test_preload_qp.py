@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from sailopt.bench.preload import bench_preload_qp
 from sailopt.physics.platform import (
     PlatformGeometry,
     jacobian,
@@ -13,14 +14,13 @@ from sailopt.physics.platform import (
     tilt_pose,
 )
 from sailopt.physics.rotations import rot_z
-from sailopt.problems.preload_qp import (
+from sailopt.problems.preload import (
     INFEASIBLE,
     OPTIMAL,
     SINGULAR,
     PreloadQPConfig,
     PreloadQPCvxpy,
     PreloadQPFast,
-    bench_preload_qp,
     build_preload_qp,
     kkt_residual,
     wind_frame_rows,

@@ -275,8 +275,8 @@ def test_bad_simulation_inputs_raise_value_errors():
 def test_compiled_simulator_matches_virtual_machine():
     """JIT compilation changes the speed, not the arithmetic: the same run from the compiled
     step equals the VM run to round-off; without a C compiler the request fails loudly."""
+    from sailopt.bench.simulation import benchmark_station
     from sailopt.problems.jit import CompilationUnavailable
-    from sailopt.problems.simulation_bench import benchmark_station
 
     model = benchmark_station()
     x0 = S.static_equilibrium(model, 0.0)

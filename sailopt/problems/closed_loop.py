@@ -33,7 +33,7 @@ import numpy as np
 from .. import backend as B
 from ..physics.dynamics import STATE_SIZE, leg_state
 from ..physics.rotations import downwind_unit_vector, rotation_from_rpy
-from .preload_qp import (
+from .preload import (
     OPTIMAL,
     PreloadQPConfig,
     PreloadQPFast,

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..config.studies import ControlStudy
 from ..problems.closed_loop import ClosedLoop, TiltGuard
-from ..problems.preload_qp import DEFAULT_PRESCRIBED, PreloadQPConfig
+from ..problems.preload import DEFAULT_PRESCRIBED, PreloadQPConfig
 from ..problems.simulation import (
     StationSimulator,
     constant_windage_law,

@@ -12,7 +12,7 @@ import numpy as np
 
 from sailopt import backend as bk
 
-from . import design_nlp as dn
+from ..problems import design_nlp as dn
 
 
 class _TimeUp(Exception):

@@ -14,8 +14,8 @@ from ..physics.dynamics import StationModel
 from ..physics.legs import LegModel
 from ..physics.platform import PlatformGeometry
 from ..physics.sail import TorusSail
-from .jit import CompilationUnavailable
-from .simulation import StationSimulator, in_phase_windage_law, static_equilibrium
+from ..problems.jit import CompilationUnavailable
+from ..problems.simulation import StationSimulator, in_phase_windage_law, static_equilibrium
 
 
 def benchmark_station() -> StationModel:

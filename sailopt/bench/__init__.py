@@ -27,21 +27,21 @@ def benchmark(name: str):
 
 @benchmark("simulation_real_time_factor")
 def _bench_simulation(quick: bool) -> dict:
-    from .problems.simulation_bench import simulation_real_time_factor
+    from .simulation import simulation_real_time_factor
 
     return simulation_real_time_factor(duration_s=60.0 if quick else 600.0)
 
 
 @benchmark("preload_qp_latency")
 def _bench_qp(quick: bool) -> dict:
-    from .problems.preload_qp import bench_preload_qp
+    from .preload import bench_preload_qp
 
     return bench_preload_qp(n_steps=1000 if quick else 10000, seed=0)
 
 
 @benchmark("periodic_orbit_growth")
 def _bench_periodic(quick: bool) -> dict:
-    from .problems.periodic_bench import bench_periodic_growth
+    from .periodic import bench_periodic_growth
 
     return bench_periodic_growth((25, 50) if quick else (50, 100, 200, 400))
 
@@ -49,15 +49,15 @@ def _bench_periodic(quick: bool) -> dict:
 def _shipped(name: str):
     from pathlib import Path
 
-    from .config.loader import load_study
+    from ..config.loader import load_study
 
-    return load_study(Path(__file__).resolve().parent.parent / "studies" / f"{name}.yaml")
+    return load_study(Path(__file__).resolve().parents[2] / "studies" / f"{name}.yaml")
 
 
 @benchmark("design_ipopt_vs_slsqp")
 def _bench_design(quick: bool) -> dict:
-    from .problems.design_bench import bench_design
-    from .studies.design import problem_inputs
+    from ..studies.design import problem_inputs
+    from .design import bench_design
 
     specs, params, limits, bounds, start = problem_inputs(_shipped("seed_1kw_design"))
     spec = max(specs, key=lambda s: s.n_sails)
@@ -68,8 +68,8 @@ def _bench_design(quick: bool) -> dict:
 
 @benchmark("periodic_design_ipopt_vs_slsqp")
 def _bench_periodic_design(quick: bool) -> dict:
-    from .problems.design_bench import bench_periodic_design
-    from .studies.design import problem_inputs
+    from ..studies.design import problem_inputs
+    from .design import bench_periodic_design
 
     specs, params, limits, bounds, start = problem_inputs(_shipped("seed_1kw_design_periodic"))
     return bench_periodic_design(specs[0], params, limits, bounds, start,
@@ -78,7 +78,7 @@ def _bench_periodic_design(quick: bool) -> dict:
 
 @benchmark("pareto_warm_vs_cold")
 def _bench_pareto(quick: bool) -> dict:
-    from .studies.pareto import run_pareto
+    from ..studies.pareto import run_pareto
 
     study = _shipped("pareto_aep_cost")
     if quick:
@@ -111,7 +111,7 @@ def run_benchmarks(names: list[str] | None = None, quick: bool = False) -> dict:
     chosen = names or list(BENCHMARKS)
     unknown = [n for n in chosen if n not in BENCHMARKS]
     if unknown:
-        from .errors import StudyInputError
+        from ..errors import StudyInputError
 
         raise StudyInputError(f"--only: unknown benchmark(s) {', '.join(unknown)}; allowed: "
                               f"{', '.join(BENCHMARKS)}")

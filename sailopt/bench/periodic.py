@@ -7,8 +7,8 @@ import time
 
 import numpy as np
 
-from .periodic import PeriodicOrbitProblem
-from .simulation_bench import benchmark_station
+from ..problems.periodic import PeriodicOrbitProblem
+from .simulation import benchmark_station
 
 
 def fitted_exponent(sizes, times) -> float:
