@@ -1,7 +1,10 @@
 """The layering rule of ARCHITECTURE.md: no module imports from a layer above its own."""
 
 import ast
+from graphlib import CycleError, TopologicalSorter
 from pathlib import Path
+
+import pytest
 
 import sailopt
 
@@ -65,3 +68,49 @@ def test_no_upward_imports():
             if top in LAYERS and LAYERS[top] > own:
                 violations.append(f"{path.relative_to(PKG)} imports {top}")
     assert not violations, violations
+
+
+def _module_name(path: Path, root: Path) -> str:
+    parts = list(path.relative_to(root.parent).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def import_graph(root: Path = PKG) -> dict[str, set[str]]:
+    """Module → the sailopt modules it imports, from every ``import`` and ``from … import``
+    statement in it (module level and inside functions alike, relative or absolute).
+    ``from X import y`` is an edge to X.y when that is a module, else to X."""
+    modules = {_module_name(p, root): p for p in root.rglob("*.py")}
+    top = root.name
+    graph: dict[str, set[str]] = {}
+    for name, path in modules.items():
+        package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+        targets = set()
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom):
+                if node.level:
+                    base = package.split(".")
+                    base = base[: len(base) - (node.level - 1)]
+                    source = ".".join(base + ([node.module] if node.module else []))
+                else:
+                    source = node.module or ""
+                if source.split(".")[0] != top:
+                    continue
+                for alias in node.names:
+                    sub = f"{source}.{alias.name}"
+                    targets.add(sub if sub in modules else source)
+            elif isinstance(node, ast.Import):
+                targets.update(a.name for a in node.names if a.name.split(".")[0] == top)
+        graph[name] = {t for t in targets if t in modules and t != name}
+    return graph
+
+
+def test_import_graph_has_no_cycle():
+    """No sailopt module reaches itself through imports, counting imports inside functions as
+    well: such a circle only works as long as the imports run in the right order. This test fails
+    on the former studies/registry.py, whose ``runner_for`` imported every study module so they
+    could import ``register`` back from it (registry → sizing → registry); the registry is now
+    an explicit table and the study modules import ``StudyOutcome`` from ``studies.outcome``."""
+    try:
+        tuple(TopologicalSorter(import_graph()).static_order())
+    except CycleError as exc:
+        pytest.fail("import cycle: " + " -> ".join(exc.args[1]))

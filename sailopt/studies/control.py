@@ -20,8 +20,8 @@ from ..problems.simulation import (
     static_equilibrium,
 )
 from . import build
+from .outcome import StudyOutcome
 from .points import Execution, run_points
-from .registry import StudyOutcome, register
 from .results import constraint
 from .simulate import simulation_outcome, station_model, wind_record
 
@@ -160,6 +160,3 @@ def run_control(study: ControlStudy, base_dir: Path | None = None, quiet: bool =
               for x in cons[-2:]]
     return StudyOutcome(b, "\n".join(lines), ok=not failures, failures=failures,
                         run_notes=run_notes)
-
-
-register("control")(run_control)

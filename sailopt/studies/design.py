@@ -19,8 +19,8 @@ from ..problems.audit import audit_power, audit_summary, format_audit
 from . import build
 from . import design_orbits as do
 from .design_full_model import rest_check
+from .outcome import StudyOutcome
 from .points import Execution, run_points
-from .registry import StudyOutcome, register
 from .results import ResultBundle, constraint, quantity, versions
 
 _KWH_J = 3.6e6
@@ -291,8 +291,3 @@ def _common_tables(bundle: ResultBundle, shown, sols, study, spec, pose_rows) ->
     bundle.add_table("solver_stats", ["n_sails", "stage", "status", "iterations", "wall_time_s"],
                      [[s.n_sails, st["stage"], st["status"], st["iterations"], st["wall_time_s"]]
                       for s in sols for st in s.stages])
-
-
-
-
-register("design")(run_design)

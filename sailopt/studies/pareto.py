@@ -21,8 +21,8 @@ from ..problems.pareto import FrontPoint, epsilon_chain, mark_front
 from . import build
 from .design import model_constants, problem_inputs
 from .design_full_model import rest_check
+from .outcome import StudyOutcome
 from .points import Execution, run_points
-from .registry import StudyOutcome, register
 from .results import atomic_write_text, points_store, quantity, to_json_text, versions
 
 _KWH_J = 3.6e6
@@ -194,6 +194,3 @@ def _choose(front: list[FrontPoint], labels: list[str]) -> int | None:
         if lab == "pareto" and p.cost > 0 and p.aep_J / p.cost > best_ratio:
             best, best_ratio = i, p.aep_J / p.cost
     return best
-
-
-register("pareto")(run_pareto)

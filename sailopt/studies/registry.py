@@ -1,43 +1,33 @@
-"""Which function runs which study kind. Each runner takes the validated config and the study
-file's folder (for relative paths) and returns a :class:`StudyOutcome`."""
+"""Which function runs which study kind: an explicit table. Each runner takes the validated config
+and the study file's folder (for relative paths) and returns a :class:`~.outcome.StudyOutcome`.
+The registry imports the study modules; no study module imports the registry."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 
-from .results import ResultBundle
-
-
-@dataclass
-class StudyOutcome:
-    """What a study produced: the files to write, a short text summary for the terminal, and
-    whether every check held (``ok`` False → exit code 1, the result is still written and says why)."""
-
-    bundle: ResultBundle
-    summary: str
-    ok: bool
-    failures: list[str] = field(default_factory=list)
-    run_notes: dict = field(default_factory=dict)  # goes to result.json's varying "run" block
-
+from .control import run_control
+from .design import run_design
+from .outcome import StudyOutcome
+from .pareto import run_pareto
+from .seed_reproduction import run_seed_reproduction
+from .simulate import run_simulate
+from .sizing import run_sizing
 
 Runner = Callable[..., StudyOutcome]
-_RUNNERS: dict[str, Runner] = {}
-
-
-def register(kind: str):
-    def deco(fn: Runner) -> Runner:
-        _RUNNERS[kind] = fn
-        return fn
-
-    return deco
+RUNNERS: dict[str, Runner] = {
+    "sizing": run_sizing,
+    "seed_reproduction": run_seed_reproduction,
+    "simulate": run_simulate,
+    "control": run_control,
+    "design": run_design,
+    "pareto": run_pareto,
+}
 
 
 def runner_for(kind: str) -> Runner:
-    from . import control, design, pareto, seed_reproduction, simulate, sizing  # noqa: F401  (register runners)
-
-    return _RUNNERS[kind]
+    return RUNNERS[kind]
 
 
 def study_dir(path: str | Path) -> Path:

@@ -22,7 +22,7 @@ from ..physics.limits import (
 from ..physics.sail import sail_area_seed_m2
 from ..problems.audit import audit_power, audit_summary, format_audit
 from . import build
-from .registry import StudyOutcome, register
+from .outcome import StudyOutcome
 from .results import ResultBundle, quantity, versions
 
 
@@ -220,6 +220,3 @@ def _summary_text(study, rows, audit_lines) -> str:
     out.append("  physics audit:")
     out.append("    " + format_audit(audit_lines).replace("\n", "\n    "))
     return "\n".join(out)
-
-
-register("seed_reproduction")(run_seed_reproduction)

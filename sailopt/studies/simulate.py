@@ -24,7 +24,7 @@ from ..problems.simulation import (
     static_equilibrium,
 )
 from . import build
-from .registry import StudyOutcome, register
+from .outcome import StudyOutcome
 from .results import ResultBundle, constraint, quantity, versions
 
 
@@ -196,6 +196,3 @@ def simulation_outcome(study, model, sail, res, speed):
           for c in cons],
         "  physics audit:", "    " + format_audit(lines).replace("\n", "\n    ")])
     return StudyOutcome(bundle, text, ok=not failures, failures=failures)
-
-
-register("simulate")(run_simulate)

@@ -25,7 +25,7 @@ from ..physics.platform import (
 )
 from ..problems.audit import audit_power, audit_summary, format_audit
 from . import build
-from .registry import StudyOutcome, register
+from .outcome import StudyOutcome
 from .results import ResultBundle, constraint, quantity, versions
 
 
@@ -209,6 +209,3 @@ def _summary_text(study, speed_rows, beta_m, constraints, audit_lines) -> str:
     out.append("  physics audit (the rated power the seeds' sizing assumes, on each area):")
     out.append("    " + format_audit(audit_lines).replace("\n", "\n    "))
     return "\n".join(out)
-
-
-register("sizing")(run_sizing)
