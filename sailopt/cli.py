@@ -75,12 +75,12 @@ def _cmd_report(args) -> int:
     from .studies.ownership import MARKER_NAME, OutputLock, is_owned
 
     d = Path(args.result_dir)
+    if not (d / "result.json").is_file():
+        raise StudyInputError("no result.json in this folder", str(d))
     if not is_owned(d):
         raise StudyInputError(f"not a result folder written by sailopt (no {MARKER_NAME} marker, "
                               "or a symbolic link); sailopt writes reports only into its own "
                               "result folders", str(d))
-    if not (d / "result.json").is_file():
-        raise StudyInputError("no result.json in this folder", str(d))
     try:
         with OutputLock(d.resolve(), option=str(d)):
             written = regenerate_report(d)

@@ -107,7 +107,7 @@ def test_empty_folder_and_own_result_are_written_and_marked(study, tmp_path):
     assert main(["run", str(study), "--out", str(out), "--quiet"]) == 0
     assert is_owned(out)
     leftovers = [p.name for p in out.parent.iterdir() if p.name.startswith(f".{out.name}.")]
-    assert leftovers in ([], [f".{out.name}.lock"]), leftovers
+    assert leftovers == [], leftovers
 
 
 def test_symlink_inside_old_result_is_not_followed(tmp_path):
@@ -161,8 +161,10 @@ def test_lock_is_released_when_the_holder_dies(tmp_path):
             f"l = OutputLock(Path({str(out)!r})).__enter__(); os.kill(os.getpid(), signal.SIGKILL)")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, timeout=60)
     assert proc.returncode != 0
-    with OutputLock(out):
+    assert (out.parent / f".{out.name}.lock").exists()  # the killed run's file is left ...
+    with OutputLock(out):  # ... but it holds no lock
         pass
+    assert not (out.parent / f".{out.name}.lock").exists()
 
 
 def test_regenerate_refuses_two_studies_with_one_name(tmp_path, capsys):

@@ -109,8 +109,8 @@ class OutputLock:
     """Exclusive lock on one result folder, held by a run while it computes and writes.
 
     An OS advisory lock (``fcntl.flock``; ``msvcrt.locking`` on Windows) on the hidden file
-    ``.<name>.lock`` beside the folder: the OS releases it when the process ends, however it ends,
-    so no stale lock survives a killed run. A second run is refused at once (exit 2), before it
+    ``.<name>.lock`` beside the folder, removed on release: the OS releases the lock when the
+    process ends, however it ends, so a file left by a killed run is no stale lock. A second run is refused at once (exit 2), before it
     computes anything."""
 
     def __init__(self, out: Path, option: str = "--out"):
@@ -121,22 +121,35 @@ class OutputLock:
 
     def __enter__(self) -> OutputLock:
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        if self.path.is_symlink():
-            raise StudyInputError(f"lock file {self.path.name!r} is a symbolic link; remove it",
-                                  self.option)
-        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
-        try:
-            _lock(fd)
-        except OSError:
+        while True:
+            if self.path.is_symlink():
+                raise StudyInputError(f"lock file {self.path.name!r} is a symbolic link; "
+                                      "remove it", self.option)
+            fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+            try:
+                _lock(fd)
+            except OSError:
+                os.close(fd)
+                raise StudyInputError(
+                    f"another sailopt run is writing {str(self.out)!r}; wait for it to finish or "
+                    "give another folder", self.option) from None
+            # the holder before us unlinks the file on release: a lock on an unlinked file
+            # guards nothing, so take the lock again on the file now at the path
+            try:
+                if os.stat(self.path).st_ino == os.fstat(fd).st_ino:
+                    self._fd = fd
+                    return self
+            except FileNotFoundError:
+                pass
+            _unlock(fd)
             os.close(fd)
-            raise StudyInputError(
-                f"another sailopt run is writing {str(self.out)!r}; "
-                "wait for it to finish or give another folder", self.option) from None
-        self._fd = fd
-        return self
 
     def __exit__(self, *exc) -> None:
         if self._fd is not None:
+            try:  # removed while still held, so a newcomer creates (and locks) a fresh file
+                os.unlink(self.path)
+            except OSError:
+                pass
             _unlock(self._fd)
             os.close(self._fd)
             self._fd = None
