@@ -1,6 +1,7 @@
 """The quasi-static design model and NLP: hand-derived limits and optimum, CasADi vs numpy, the
 platform kinematics against physics.platform, warm start, infeasibility reporting, the audit."""
 
+import dataclasses
 import json
 import math
 
@@ -12,9 +13,9 @@ from sailopt.cli import main
 from sailopt.config.loader import parse_study_dict
 from sailopt.errors import StudyInputError
 from sailopt.physics import platform as pf
+from sailopt.physics import tilt as dm
 from sailopt.physics.limits import drag_device_power_coefficient_max
-from sailopt.problems import design_model as dm
-from sailopt.problems import design_nlp as dn
+from sailopt.problems import design as dn
 
 K = dm.ModelConstants()
 BOUNDS = {"outer_diameter_m": (2, 8), "inner_diameter_m": (0.3, 2.5),
@@ -36,7 +37,8 @@ START = {"outer_diameter_m": 5, "inner_diameter_m": 1.26, "section_height_m": 0.
          "leg_force_design_N": 1e5, "leg_force_static_N": 1e4, "leg_rate_max_m_rad": 2}
 # a fast windage actuator (1000 /s): its period row never binds, so these hand-checkable cases
 # keep the smooth landscape; the slow actuator's row has tests of its own
-PARAMS = [1.225, 3.5, 0.0, 42.0, 1.35, 1000.0]
+PARAMS = dn.Site(air_density_kg_m3=1.225, wind_scale_m_s=3.5, wind_shape=0.0,
+                 survival_wind_m_s=42.0, load_factor=1.35, windage_rate_max_per_s=1000.0)
 SMALL = dn.DesignSpec(n_sails=1, bin_speeds_m_s=(2.0, 4.0, 6.0, 8.0),
                       tilt_limit_rad=math.radians(10), n_alpha=3)
 
@@ -46,17 +48,23 @@ def small_solution():
     return dn.solve_design(SMALL, PARAMS, LIMITS, BOUNDS, START)
 
 
-def test_kinematics_match_physics_platform():
-    """leg_vectors/jacobian with numeric sides equal physics.platform's at tilted poses, and the
+def test_symbolic_platform_equals_numeric_platform():
+    """The octahedral platform with its sides and height as CasADi symbols (the design NLP's)
+    gives the leg lengths, Jacobian and tilt pose of the numeric platform at tilted poses, and the
     tilt leg rate g = J t equals the finite difference of the leg lengths along tilt_pose."""
     a, b, H, z = 1.1, 2.3, 1.2, 4.0
     geom = pf.PlatformGeometry.octahedral(a, b, H)
+    sides = ca.SX.sym("sides", 4)
+    sym = pf.PlatformGeometry.octahedral(sides[0], sides[1], sides[2])
+    assert sym.symbolic and not geom.symbolic
     for alpha, phi in ((0.3, 0.12), (2.0, -0.08)):
         p, R = pf.tilt_pose(geom, alpha, phi, z)
-        J, L = dm.jacobian_and_lengths(a, b, p, R)
-        np.testing.assert_allclose(L, pf.leg_lengths_m(geom, p, R), rtol=1e-13)
-        np.testing.assert_allclose(J, pf.jacobian(geom, p, R), atol=1e-13)
-        np.testing.assert_allclose(dm.tilt_position_m(H, z, R), p, atol=1e-13)
+        p_sym, R_sym = pf.tilt_pose(sym, alpha, phi, sides[3])
+        J_sym, L_sym = pf.jacobian_and_lengths(sym, p_sym, R_sym)
+        J, L, p_num = ca.Function("k", [sides], [J_sym, L_sym, p_sym])([a, b, H, z])
+        np.testing.assert_allclose(L.full().ravel(), pf.leg_lengths_m(geom, p, R), rtol=1e-13)
+        np.testing.assert_allclose(J.full(), pf.jacobian(geom, p, R), atol=1e-13)
+        np.testing.assert_allclose(p_num.full().ravel(), p, atol=1e-13)
     J0 = pf.jacobian(geom, *geom.home_pose)
     h = 1e-6
     for alpha in (0.0, 1.0):
@@ -65,17 +73,22 @@ def test_kinematics_match_physics_platform():
         np.testing.assert_allclose(dm.tilt_leg_rates(J0, z, alpha), fd, atol=1e-7)
 
 
-def test_ring_wing_matches_aero_module():
-    """The symbolic-capable coefficients equal RingWingAero.for_sail at the same AR and β_M."""
+def test_ring_wing_with_symbolic_aspect_ratio_and_stall_equals_numeric():
+    """RingWingAero with its aspect ratio and stall angle as CasADi symbols (the NLP's, from D, d,
+    h) evaluates to RingWingAero.for_sail's coefficients at the same AR and β_M."""
     from sailopt.physics.aero import RingWingAero
     from sailopt.physics.sail import TorusSail
 
     s = TorusSail(5.0, 1.3, 0.7)
     ref = RingWingAero.for_sail(s)
-    th = np.linspace(-0.4, 0.4, 17)
-    cl, cd = dm.ring_wing_coefficients(th, s.aspect_ratio, s.breakdown_angle_rad, K)
-    np.testing.assert_allclose(cl, ref.coefficients(th)[0], rtol=1e-13, atol=1e-15)
-    np.testing.assert_allclose(cd, ref.coefficients(th)[1], rtol=1e-13, atol=1e-15)
+    z = ca.SX.sym("z", 3)
+    model = K.ring_wing(z[0], z[1])
+    assert model.symbolic
+    f = ca.Function("c", [z], list(model.coefficients(z[2])))
+    for t in np.linspace(-0.4, 0.4, 17):
+        cl, cd = f([s.aspect_ratio, s.breakdown_angle_rad, t])
+        assert float(cl) == pytest.approx(float(ref.coefficients(t)[0]), rel=1e-13, abs=1e-15)
+        assert float(cd) == pytest.approx(float(ref.coefficients(t)[1]), rel=1e-13, abs=1e-15)
 
 
 def _cycle_args():
@@ -162,23 +175,25 @@ def test_optimal_damping_matches_closed_form():
                        "cylinder_dead_length_m": -100.0}
     sol = dn.solve_design(spec, PARAMS, limits, bounds, fixed)
     assert sol.ok
-    mode = rest_tilt_mode(fixed, 1, k)
-    assert mode["eigenvalue_rad2_s2"] > limits["rest_tilt_eigenvalue_min_rad2_s2"]
-    pivot = mode["pivot_height_m"]
+    from sailopt.physics.station import Design
+
+    mode, _ = rest_tilt_mode(Design.from_values(fixed, n_sails=1, constants=k))
+    assert mode.eigenvalue_rad2_s2 > limits["rest_tilt_eigenvalue_min_rad2_s2"]
+    pivot = mode.pivot_height_m
     geom = pf.PlatformGeometry.octahedral(fixed["upper_side_m"], fixed["lower_side_m"],
                                           fixed["platform_height_m"])
     J0 = pf.jacobian(geom, *geom.home_pose)
     gs = [dm.tilt_leg_rates(J0, pivot, a) for a in spec.alphas_rad]
     sum_g2 = np.mean([np.sum(g**2) for g in gs])
     sum_abs = np.mean([np.sum(np.sqrt(g**2 + 1e-8) - 1e-4) for g in gs])
-    omega = math.sqrt(mode["eigenvalue_rad2_s2"])
+    omega = math.sqrt(mode.eigenvalue_rad2_s2)
     from sailopt.physics.sail import aspect_ratio, planform_area_m2
 
     v = dm.wind_at_height_m_s(8.0, fixed["platform_height_m"] + fixed["mast_length_m"], k)
     beta = 0.03
 
     def net_work(b):
-        cyc = dm.cycle(v, b, 1.0, PARAMS[0], planform_area_m2(6.0, 1.5),
+        cyc = dm.cycle(v, b, 1.0, PARAMS.air_density_kg_m3, planform_area_m2(6.0, 1.5),
                        fixed["mast_length_m"] - pivot, omega, 1.0, 4 * k.friction_N * sum_abs,
                        aspect_ratio(6.0, 1.5), dm.breakdown_angle_rad(6.0, 1.5, 0.8, 0.3), k)
         return cyc.work_open_J - cyc.work_vented_J - cyc.work_friction_J
@@ -187,12 +202,11 @@ def test_optimal_damping_matches_closed_form():
     assert net > 0 and net_work(0.999 * beta) < net  # the premises of the derivation
     c_star = net / (sum_g2 * beta**2 * omega * math.pi)
     assert sol.value("damping_N_s_m") == pytest.approx(c_star, rel=1e-6)
-    nb = len(dn.DESIGN_NAMES)
     # 0.5 m/s: no swing (power ∝ β² has no gradient at β = 0, so the barrier leaves β ~ 1e-5)
-    assert sol.x[nb] == pytest.approx(0.0, abs=1e-4)
+    assert sol.value("bin0_amplitude_rad") == pytest.approx(0.0, abs=1e-4)
     assert sol.outputs["power_W"][0] < 1e-4
-    assert sol.x[nb + 3] == pytest.approx(beta, rel=1e-6)
-    assert sol.x[nb + 4] == pytest.approx(1.0, rel=1e-6)
+    assert sol.value("bin1_amplitude_rad") == pytest.approx(beta, rel=1e-6)
+    assert sol.value("bin1_windage") == pytest.approx(1.0, rel=1e-6)
 
 
 def test_small_design_converges_and_audit_passes(small_solution):
@@ -208,7 +222,7 @@ def test_small_design_converges_and_audit_passes(small_solution):
     assert kappa <= sol.outputs["condition_proxy"] <= LIMITS["condition_number_max"] + 1e-6
     for j, v in enumerate(SMALL.bin_speeds_m_s):
         lines = audit_power(f"bin {v}", "sailopt consistent", float(sol.outputs["power_W"][j]),
-                            float(sol.outputs["wind_at_sail_m_s"][j]), PARAMS[0],
+                            float(sol.outputs["wind_at_sail_m_s"][j]), PARAMS.air_density_kg_m3,
                             {"planform": sol.outputs["planform_area_m2"]},
                             {"planform": float(sol.outputs["drag_coefficient_max"][j])})
         assert all(ln.ok for ln in lines)
@@ -239,7 +253,7 @@ def test_warm_start_needs_fewer_iterations(small_solution):
     """Re-solving the built NLP for a site 0.1 m/s windier from the previous primal-dual point
     takes fewer IPOPT iterations than a cold start from the defaults, to the same optimum."""
     nlp = dn.design_nlp(SMALL)
-    params = [PARAMS[0], 3.52, *PARAMS[2:]]
+    params = dataclasses.replace(PARAMS, wind_scale_m_s=3.52)
     base = nlp.solve(PARAMS, LIMITS, BOUNDS, dn.initial_guess(nlp, START, PARAMS, BOUNDS))
     # cold: IPOPT's default start from the same primal point, no multipliers (from the study's
     # start the landscape's other local optima can be reached instead)
@@ -299,16 +313,16 @@ def test_slow_actuator_lengthens_the_period():
     rate r, so every swinging bin needs T ≥ π (u_j − u_min)/r; a stiff start is softened
     (T ∝ k^−1/2) until that holds at u = 1 (×1.25), but not below the stiffness of a stable rest
     pose, and the optimum keeps the row in every bin."""
-    params = PARAMS[:5] + [0.5]
+    params = dataclasses.replace(PARAMS, windage_rate_max_per_s=0.5)
     nlp = dn.design_nlp(SMALL)
     k0 = 5.0e5
     start = START | {"stiffness_N_m": k0}
-    x = np.zeros(len(nlp.x_names))
-    x[:len(dn.DESIGN_NAMES)] = [start.get(n, 1.0) for n in dn.DESIGN_NAMES]
+    x = nlp.layout.with_values(np.zeros(len(nlp.x_names)),
+                               {n: start.get(n, 1.0) for n in dn.DESIGN_NAMES})
     t0 = nlp.evaluate(x, params)[1]["period_s"]
     need = 1.25 * math.pi * (1.0 - K.vented_windage) / 0.5
     x0 = dn.initial_guess(nlp, start, params, BOUNDS, LIMITS)
-    k_start = x0[dn.DESIGN_NAMES.index("stiffness_N_m")]
+    k_start = nlp.layout.value(x0, "stiffness_N_m")
     outs = nlp.evaluate(x0, params)[1]
     floor = 2.0 * LIMITS["rest_tilt_eigenvalue_min_rad2_s2"]
     # softened, but no softer than a stable rest pose allows (then stiffened back to 2× floor)
@@ -318,9 +332,7 @@ def test_slow_actuator_lengthens_the_period():
             or outs["rest_tilt_eigenvalue_rad2_s2"] == pytest.approx(floor, rel=1e-6))
     sol = dn.solve_design(SMALL, params, LIMITS, BOUNDS, START)
     assert sol.ok and sol.outputs["aep_J"] > 1e6
-    nb = len(dn.DESIGN_NAMES)
-    for j in range(SMALL.n_bins):
-        u = sol.x[nb + 3 * j + 1]
+    for u in sol.bin_values("windage"):
         assert sol.outputs["period_s"] >= math.pi * (u - K.vented_windage) / 0.5 * (1 - 1e-6)
 
 

@@ -13,9 +13,10 @@ import yaml
 
 from sailopt.cli import main
 from sailopt.physics import platform as pf
-from sailopt.problems import design_model as dm
-from sailopt.problems import design_periodic as dp
-from sailopt.problems.periodic import collocation_residuals
+from sailopt.physics import tilt as dm
+from sailopt.physics.station import Design
+from sailopt.problems.collocation.periodic import collocation_residuals
+from sailopt.problems.design import periodic as dp
 from sailopt.studies import orbit_check
 
 K = dm.ModelConstants()
@@ -30,14 +31,14 @@ def test_aero_moment_at_rest_equals_quasi_static_stroke_moment():
     for phi in (-0.15, -0.03, 0.0, 0.05, 0.14):
         for u in (0.1, 0.6, 1.0):
             expect = dm.stroke_moment_Nm(phi, q_pa, u * Q[5], Q[4], Q[6], Q[7], K)
-            got = dp.aero_moment_Nm(phi, 0.0, u, Q, K)
+            got = dm.aero_moment_Nm(phi, 0.0, u, Q, K)
             assert got == pytest.approx(expect, rel=1e-6, abs=1e-9)
 
 
 def test_downwind_motion_reduces_the_drag_moment():
     """A sail moving downwind meets a slower apparent wind (the drag-device principle), one
     moving upwind a faster one: at φ = 0 the moment falls with φ̇ and is zero at r_a φ̇ = v."""
-    m = [dp.aero_moment_Nm(0.0, w, 1.0, Q, K) for w in (-0.5, 0.0, 0.5, Q[9] / Q[4])]
+    m = [dm.aero_moment_Nm(0.0, w, 1.0, Q, K) for w in (-0.5, 0.0, 0.5, Q[9] / Q[4])]
     assert m[0] > m[1] > m[2] > 0
     assert abs(m[3]) < 1e-6 * m[1]
 
@@ -58,20 +59,20 @@ def test_linear_spring_and_damper_terms():
     q = list(Q)
     q[5], q[3] = 0.0, 0.0
     for x in ([0.05, 0.0], [-0.02, 0.3], [0.1, -0.2]):
-        acc = dp.tilt_rhs(np.array(x), 0.5, q, K)[1]
+        acc = dm.tilt_rhs(np.array(x), 0.5, q, K)[1]
         assert acc == pytest.approx((-q[1] * (x[0] - q[10]) - q[2] * x[1]) / q[0], rel=1e-12)
 
 
 def test_casadi_jacobian_matches_finite_differences():
     """AD of the SX rhs against central differences of the numpy rhs (same function)."""
     x, u = ca.SX.sym("x", 2), ca.SX.sym("u")
-    p = ca.SX.sym("p", len(dp.TILT_PARAMETERS))
-    f = ca.Function("f", [x, u, p], [dp.tilt_rhs(x, u, p, K)])
-    jac = ca.Function("j", [x, u, p], [ca.jacobian(dp.tilt_rhs(x, u, p, K), x)])
+    p = ca.SX.sym("p", len(dm.TILT_PARAMETERS))
+    f = ca.Function("f", [x, u, p], [dm.tilt_rhs(x, u, p, K)])
+    jac = ca.Function("j", [x, u, p], [ca.jacobian(dm.tilt_rhs(x, u, p, K), x)])
     x0, u0 = np.array([0.04, 0.2]), 0.7
-    np.testing.assert_allclose(np.asarray(f(x0, u0, Q)).ravel(), dp.tilt_rhs(x0, u0, Q, K),
+    np.testing.assert_allclose(np.asarray(f(x0, u0, Q)).ravel(), dm.tilt_rhs(x0, u0, Q, K),
                                rtol=1e-12)
-    fd = np.column_stack([(dp.tilt_rhs(x0 + h, u0, Q, K) - dp.tilt_rhs(x0 - h, u0, Q, K))
+    fd = np.column_stack([(dm.tilt_rhs(x0 + h, u0, Q, K) - dm.tilt_rhs(x0 - h, u0, Q, K))
                           / (2e-7) for h in (np.array([1e-7, 0]), np.array([0, 1e-7]))])
     np.testing.assert_allclose(np.asarray(jac(x0, u0, Q)), fd, rtol=1e-6, atol=1e-6)
 
@@ -115,18 +116,18 @@ def test_orbit_energy_balance(periodic_result):
     from scipy.integrate import solve_ivp
 
     r = json.loads((periodic_result / "result.json").read_text())
-    d = {k: v["value"] for k, v in r["design"].items() if isinstance(v, dict)}
-    terms = orbit_check.tilt_terms(d, 2, 6, K)
+    design = Design.from_values(r["design"], n_sails=2, constants=K)
+    terms = orbit_check.tilt_terms(design, 6)
     o = r["orbits"][1]
-    v_sail = float(dm.wind_at_height_m_s(o["wind_speed_m_s"], terms["height_m"], K))
-    q = dp.tilt_parameters(terms, v_sail, o["neutral_tilt_rad"], 1.225, K)
+    v_sail = float(dm.wind_at_height_m_s(o["wind_speed_m_s"], terms.sail_height_m, K))
+    q = terms.parameters(v_sail, o["neutral_tilt_rad"], 1.225, K.generator_efficiency)
     T, U = o["period_s"], o["windage"]
     x = [o["tilt_rad"][0], o["tilt_rate_rad_s"][0], 0.0, 0.0]
 
     def rhs(_t, y, u):
-        dx = dp.tilt_rhs(y[:2], u, q, K)
-        aero = dp.aero_moment_Nm(y[0], y[1], u, q, K) * y[1]
-        loss = q[2] * y[1] ** 2 + q[3] * y[1] * math.tanh(y[1] / dp.FRICTION_RATE_RAD_S)
+        dx = dm.tilt_rhs(y[:2], u, q, K)
+        aero = dm.aero_moment_Nm(y[0], y[1], u, q, K) * y[1]
+        loss = q[2] * y[1] ** 2 + q[3] * y[1] * math.tanh(y[1] / dm.FRICTION_RATE_RAD_S)
         return [dx[0], dx[1], aero, loss]
     for i, u in enumerate(U):
         s = solve_ivp(rhs, (T * i / len(U), T * (i + 1) / len(U)), x, method="DOP853",
@@ -189,7 +190,7 @@ def test_certificate_fails_on_a_leg_force_above_its_design_force(periodic_result
 def test_slsqp_time_limit_is_reported_not_hidden():
     """The benchmark's SLSQP stopped by its time limit says so and returns the point reached."""
     from sailopt.bench import design as db
-    from sailopt.problems import design_nlp as dn
+    from sailopt.problems import design as dn
 
     spec = dn.DesignSpec(n_sails=1, bin_speeds_m_s=(4.0, 8.0), tilt_limit_rad=math.radians(10),
                          n_alpha=3)
@@ -220,7 +221,7 @@ def test_benchmark_starts_are_reproducible_and_within_their_spread():
     """The perturbed start designs (benchmark, periodic multi-start): the first is the study's,
     the others scale every
     value by a factor within ±10 %, and the same seed gives the same starts on every run."""
-    from sailopt.problems import design_nlp as dn
+    from sailopt.problems import design as dn
 
     design = {"outer_diameter_m": 6.0, "stiffness_N_m": 2e5, "platform_height_m": 1.2}
     a, b = dn.perturbed_designs(design, 3), dn.perturbed_designs(design, 3)
@@ -263,7 +264,7 @@ def test_tilt_aerodynamics_is_the_3d_model_restricted_to_the_wind_plane(phi, rat
     arm = model.aero_centre_height_m - model.mass.com_height_m
     q = [1.0, 0.0, 0.0, 0.0, arm, model.sail_area_m2, aero.aspect_ratio, aero.stall_angle_rad,
          model.air_density_kg_m3, V, 0.0, 0.9]
-    assert dp.aero_moment_Nm(phi, rate, u, q, k) == pytest.approx(moment_3d, rel=1e-9)
+    assert dm.aero_moment_Nm(phi, rate, u, q, k) == pytest.approx(moment_3d, rel=1e-9)
 
 
 def test_rest_stability_of_the_6dof_model():
@@ -275,9 +276,10 @@ def test_rest_stability_of_the_6dof_model():
 
     d = {"outer_diameter_m": 7.4, "inner_diameter_m": 0.3, "section_height_m": 0.55,
          "mast_length_m": 12.0, "upper_side_m": 0.6, "lower_side_m": 1.0,
-         "platform_height_m": 1.95, "damping_N_s_m": 40.0}
-    stiff = rest_stability(d | {"stiffness_N_m": 1e6}, 2, K)
-    soft = rest_stability(d | {"stiffness_N_m": 1e3}, 2, K)
+         "platform_height_m": 1.95, "damping_N_s_m": 40.0, "leg_force_design_N": 0.0,
+         "leg_force_static_N": 0.0, "leg_rate_max_m_rad": 0.0}
+    stiff = rest_stability(Design.from_values(d | {"stiffness_N_m": 1e6}, n_sails=2, constants=K))
+    soft = rest_stability(Design.from_values(d | {"stiffness_N_m": 1e3}, n_sails=2, constants=K))
     assert stiff["stable"] and min(stiff["eigenvalues_rad2_s2"]) > 0
     assert abs(stiff["sag_m"]) < 1e-9 and abs(soft["sag_m"]) < 1e-9
     lam = sorted(soft["eigenvalues_rad2_s2"])
@@ -319,7 +321,7 @@ def test_monodromy_nodes_satisfy_the_collocated_variational_rows():
     tau = np.asarray(ca.collocation_points(K, "radau"))
     colloc, cont, _ = collocation_residuals(fn, T, ca.DM(np.vstack([Z, psi])), ca.DM(U),
                                             ca.DM(q), ca.DM(0, 1), tau,
-                                            (*dp.TILT_STATE_SCALE, 1, 1, 1, 1))
+                                            (*dm.TILT_STATE_SCALE, 1, 1, 1, 1))
     assert np.max(np.abs(np.asarray(colloc)[2:])) < 1e-10
     assert np.max(np.abs(np.asarray(cont)[2:, :N - 1])) < 1e-10
     # the last continuity column holds Ψ_end − Ψ(0): Ψ_end is the returned monodromy
@@ -331,7 +333,8 @@ def test_multistart_keeps_the_best_converged_end_and_reports_every_start(monkeyp
     """The periodic multi-start: every start's homotopy runs (from the study's start first, then
     from the perturbed designs), the best converged AEP is kept, a failed start is listed with no
     objective, and every stage of every start counts in the stages (stubbed homotopy)."""
-    from sailopt.problems import design_nlp as dn
+    from sailopt.problems import design as dn
+    from sailopt.problems.design import strategy
 
     ends = {0: ("optimal", 5.0), 1: ("not_converged", 9.0), 2: ("optimal", 7.0)}
     seen = []
@@ -347,9 +350,9 @@ def test_multistart_keeps_the_best_converged_end_and_reports_every_start(monkeyp
         stages.append(("design free, warm from the orbits", sol))
         return sol
 
-    monkeypatch.setattr(dn, "_solve_periodic", fake)
-    monkeypatch.setattr(dn, "tighten_leg_rate_bound", lambda *a: None)
-    monkeypatch.setattr(dn, "design_nlp", lambda spec: None)
+    monkeypatch.setattr(strategy, "_solve_periodic", fake)
+    monkeypatch.setattr(strategy, "tighten_leg_rate_bound", lambda nlp, sol, site: sol)
+    monkeypatch.setattr(strategy, "design_nlp", lambda spec: None)
     spec = dn.DesignSpec(n_sails=1, bin_speeds_m_s=(4.0, 8.0), tilt_limit_rad=0.17,
                          power_model="periodic")
     design0 = {"outer_diameter_m": 6.0, "stiffness_N_m": 2e5}

@@ -74,7 +74,7 @@ def test_infeasible_qp_request_is_flagged_not_raised():
 def test_ipopt_statuses_map_to_honest_sailopt_statuses():
     """Only success is a result: restoration failure, iteration limit and invalid numbers are
     'not_converged', IPOPT's infeasibility is 'infeasible'."""
-    from sailopt.problems.design_nlp import status_of
+    from sailopt.problems.design import status_of
 
     assert status_of("Solve_Succeeded") == "optimal"
     for status in ("Restoration_Failed", "Maximum_Iterations_Exceeded", "Invalid_Number_Detected",

@@ -91,7 +91,7 @@ def test_cold_point_runs_every_start_and_keeps_the_best(tmp_path):
     counts the iterations of all three and is at least as good as the single-start point (its
     first start is that very solve)."""
     from sailopt.config.loader import load_study
-    from sailopt.problems import design_nlp as dn
+    from sailopt.problems import design as dn
     from sailopt.problems.pareto import epsilon_chain
     from sailopt.studies.design import problem_inputs
 

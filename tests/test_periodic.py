@@ -1,5 +1,5 @@
-"""Periodic cycles by collocation (sailopt.problems.periodic) and their Floquet certificates
-(sailopt.problems.floquet): analytic oscillators first, then the benchmark station."""
+"""Periodic cycles by collocation (sailopt.problems.collocation.periodic) and their Floquet certificates
+(sailopt.problems.collocation.floquet): analytic oscillators first, then the benchmark station."""
 
 import math
 
@@ -13,8 +13,8 @@ from sailopt.errors import NotConvergedError
 from sailopt.physics import planar as P
 from sailopt.physics.dynamics import controls_vector, powers
 from sailopt.physics.limits import drag_device_power_coefficient_max, wind_power_W
-from sailopt.problems import floquet as F
-from sailopt.problems.periodic import (
+from sailopt.problems.collocation import floquet as F
+from sailopt.problems.collocation.periodic import (
     CycleDynamics,
     CycleGuess,
     PeriodicCollocation,

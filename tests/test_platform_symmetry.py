@@ -1,5 +1,5 @@
 """The octahedral platform's D3 symmetry, which lets the design NLP put its pose and survival rows
-at the folded wind directions only (design_model.symmetric_wind_direction_rad). Checked through
+at the folded wind directions only (platform_symmetry.symmetric_wind_direction_rad). Checked through
 the independent numpy path of physics.platform, the one the certificate uses."""
 
 import math
@@ -9,8 +9,7 @@ import pytest
 
 from sailopt.physics import platform as pf
 from sailopt.physics import platform_symmetry as symmetry
-from sailopt.problems import design_model as dm
-from sailopt.problems import design_nlp as dn
+from sailopt.problems import design as dn
 
 WEIGHT_N, MAST_M, L_CM_M = 4.0e3, 9.0, 3.0
 
@@ -40,7 +39,7 @@ def test_every_direction_has_the_legs_of_its_folded_direction(a, b, H, pivot, ph
     of the home-yaw-π/3 octahedron, so leg lengths and forces at α are those at the fold of α."""
     geom = pf.PlatformGeometry.octahedral(a, b, H)
     for alpha in np.radians(np.arange(0.0, 360.0, 7.5)):
-        rep = dm.symmetric_wind_direction_rad(alpha)
+        rep = symmetry.symmetric_wind_direction_rad(alpha)
         assert math.pi / 6 - 1e-12 <= rep <= math.pi / 2 + 1e-12
         L, f = sorted_legs(geom, alpha, phi, pivot)
         L_rep, f_rep = sorted_legs(geom, rep, phi, pivot)
@@ -53,7 +52,7 @@ def test_fold_is_not_a_symmetry_of_a_yawed_platform():
     the test above can fail)."""
     geom = pf.PlatformGeometry.octahedral(1.1, 1.7, 1.3, home_yaw_rad=math.pi / 3 + 0.2)
     L, _ = sorted_legs(geom, math.radians(10.0), math.radians(10.0), -0.7)
-    L_rep, _ = sorted_legs(geom, dm.symmetric_wind_direction_rad(math.radians(10.0)),
+    L_rep, _ = sorted_legs(geom, symmetry.symmetric_wind_direction_rad(math.radians(10.0)),
                            math.radians(10.0), -0.7)
     assert np.max(np.abs(L - L_rep)) > 1e-4
 
@@ -143,7 +142,7 @@ def test_design_rows_have_no_repeats():
     rng = np.random.default_rng(5)
     x0 = rng.uniform(0.5, 1.5, x.numel())
     vals, jac = (np.array(v) for v in fn(x0, [1.2, 4.0, 2.0, 40.0, 1.35, 0.5]))
-    keys = {tuple(np.round(np.concatenate([vals[i], jac[i]]), 10)) + (nlp._row_lower[i],
-                                                                     nlp._row_upper[i])
+    keys = {tuple(np.round(np.concatenate([vals[i], jac[i]]), 10)) + (nlp.row_lower[i],
+                                                                     nlp.row_upper[i])
             for i in range(len(nlp.row_names))}
     assert len(keys) == len(nlp.row_names)

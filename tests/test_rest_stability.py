@@ -1,4 +1,4 @@
-"""The station at rest: design_model's closed-form 6×6 stiffness and lowest tilt mode against the
+"""The station at rest: physics.tilt's closed-form 6×6 stiffness and lowest tilt mode against the
 platform Jacobian, the 12-state model's linearization and the generalized eigenproblem."""
 
 import math
@@ -9,26 +9,37 @@ import pytest
 import scipy.linalg
 
 from sailopt.physics import platform as pf
+from sailopt.physics import tilt as dm
 from sailopt.physics.body import GRAVITY_M_S2
 from sailopt.physics.dynamics import controls_vector
-from sailopt.problems import design_model as dm
+from sailopt.physics.station import Design
 from sailopt.problems.linearize import linearize
 from sailopt.problems.simulation import static_equilibrium
 from sailopt.studies import design_full_model as dfm
 
 KC = dm.ModelConstants()
 N_SAILS, D, DD, HS, LM, B, H = 2, 8.0, 0.3, 1.0, 12.0, 1.0, 2.0
-M, L_CM, I_CM = dm.mass_properties(N_SAILS, D, DD, HS, LM, KC)
 
 
-def design(a=2.0, k=1e6):
-    return {"outer_diameter_m": D, "inner_diameter_m": DD, "section_height_m": HS,
-            "mast_length_m": LM, "upper_side_m": a, "lower_side_m": B, "platform_height_m": H,
-            "stiffness_N_m": k, "damping_N_s_m": 500.0}
+def design(a=2.0, k=1e6) -> Design:
+    return Design(outer_diameter_m=D, inner_diameter_m=DD, section_height_m=HS,
+                  mast_length_m=LM, upper_side_m=a, lower_side_m=B, platform_height_m=H,
+                  stiffness_N_m=k, damping_N_s_m=500.0, leg_force_design_N=0.0,
+                  leg_force_static_N=0.0, leg_rate_max_m_rad=0.0, n_sails=N_SAILS, constants=KC)
+
+
+_MASS = design().mass_properties()
+M, L_CM, I_CM = _MASS.mass_kg, _MASS.mass_centre_m, _MASS.inertia_kg_m2
+
+
+def rest_stiffness(a, b, height, k, m, l_cm, home_yaw_rad=pf.DEFAULT_HOME_YAW_RAD):
+    """The rest stiffness of the octahedral platform with sides a, b and height H (m)."""
+    return dm.rest_stiffness_matrix(pf.PlatformGeometry.octahedral(a, b, height, home_yaw_rad),
+                                    k, m, l_cm)
 
 
 def rest_K(a=2.0, k=1e6, m=M, l_cm=L_CM):
-    return dm.rest_stiffness_matrix(a, B, H, k, m, l_cm)
+    return rest_stiffness(a, B, H, k, m, l_cm)
 
 
 def pair(K, m=M, l_cm=L_CM, inertia=I_CM):
@@ -53,7 +64,7 @@ def test_weightless_stiffness_is_k_JtJ(a):
 @pytest.mark.parametrize("a,k", [(2.0, 1e6), (2.0, 1e3), (0.6, 1e6), (0.6, 1e3)])
 def test_stiffness_equals_12_state_linearization(a, k):
     """Law: K is −∂(wrench)/∂twist of the 12-state Newton–Euler model at its rest equilibrium."""
-    model = dfm.station_model(design(a, k), N_SAILS, KC)
+    model = design(a, k).station_model()
     x_eq = static_equilibrium(model, 0.0, 0.0, 0.0)
     K_lin = linearize(model, x_eq, controls_vector(1.0, 0.0)).stiffness
     assert rel(rest_K(a, k), 0.5 * (K_lin + K_lin.T)) < 1e-8
@@ -119,13 +130,13 @@ def test_closed_form_mode_matches_full_model(a, k):
     """Laws: the closed form is an exact (doubly degenerate, by isotropy) mode of the 12-state
     linearization; when it is the lowest mode its sign decides stability (Lagrange–Dirichlet)."""
     mode = dm.lowest_tilt_mode(rest_K(a, k), M, L_CM, I_CM)
-    full = dfm.rest_tilt_mode(design(a, k), N_SAILS, KC)
-    rest = dfm.rest_stability(design(a, k), N_SAILS, KC)
+    full, coupling = dfm.rest_tilt_mode(design(a, k))
+    rest = dfm.rest_stability(design(a, k))
     lam = mode.eigenvalue_rad2_s2
-    assert lam == pytest.approx(full["eigenvalue_rad2_s2"], rel=1e-8)
-    assert mode.pivot_height_m == pytest.approx(full["pivot_height_m"], rel=1e-8)
-    assert mode.inertia_kg_m2 == pytest.approx(full["inertia_kg_m2"], rel=1e-8)
-    assert full["coupling"] < 1e-12
+    assert lam == pytest.approx(full.eigenvalue_rad2_s2, rel=1e-8)
+    assert mode.pivot_height_m == pytest.approx(full.pivot_height_m, rel=1e-8)
+    assert mode.inertia_kg_m2 == pytest.approx(full.inertia_kg_m2, rel=1e-8)
+    assert coupling < 1e-12
     eig = np.array(rest["eigenvalues_rad2_s2"])
     assert np.sum(np.abs(eig - lam) <= 1e-8 * abs(lam)) == 2
     if a == 2.0:  # on this geometry the tilt pair is the lowest mode for every k
@@ -137,7 +148,7 @@ def test_closed_form_mode_matches_full_model(a, k):
 def test_stability_flips_between_soft_and_stiff_legs():
     """Both paths agree that the stiffness sweep crosses the stability boundary (so the sign
     comparison above is not vacuous)."""
-    flags = [dfm.rest_stability(design(2.0, k), N_SAILS, KC)["stable"] for k in (1e3, 1e6)]
+    flags = [dfm.rest_stability(design(2.0, k))["stable"] for k in (1e3, 1e6)]
     lams = [dm.lowest_tilt_mode(rest_K(2.0, k), M, L_CM, I_CM).eigenvalue_rad2_s2
             for k in (1e3, 1e6)]
     assert flags == [False, True]
@@ -147,18 +158,18 @@ def test_stability_flips_between_soft_and_stiff_legs():
 def test_symbolic_matches_float_and_its_derivative():
     """Laws: the CasADi path is the float path; ∂λ/∂k by CasADi's AD equals a central difference."""
     a, b, h, k = (ca.SX.sym(n) for n in ("a", "b", "H", "k"))
-    K_sym = dm.rest_stiffness_matrix(a, b, h, k, M, L_CM)
+    K_sym = rest_stiffness(a, b, h, k, M, L_CM)
     lam_sym = dm.lowest_tilt_mode(K_sym, M, L_CM, I_CM).eigenvalue_rad2_s2
     f = ca.Function("rest", [a, b, h, k], [K_sym, lam_sym, ca.jacobian(lam_sym, k)])
     for args in [(2.0, 1.0, 2.0, 1e6), (0.6, 1.0, 2.0, 1e5), (1.5, 0.8, 1.7, 1e3)]:
         K_num, lam_num, dlam = (np.asarray(v) for v in f(*args))
         lam_num, dlam = lam_num.item(), dlam.item()
-        K_flt = dm.rest_stiffness_matrix(*args, M, L_CM)
+        K_flt = rest_stiffness(*args, M, L_CM)
         assert rel(K_num, K_flt) < 1e-12
         lam_flt = dm.lowest_tilt_mode(K_flt, M, L_CM, I_CM).eigenvalue_rad2_s2
         assert lam_num == pytest.approx(lam_flt, rel=1e-12)
         step = 1e-4 * args[3]
-        lp, lm = (dm.lowest_tilt_mode(dm.rest_stiffness_matrix(*args[:3], args[3] + s, M, L_CM),
+        lp, lm = (dm.lowest_tilt_mode(rest_stiffness(*args[:3], args[3] + s, M, L_CM),
                                       M, L_CM, I_CM).eigenvalue_rad2_s2 for s in (step, -step))
         assert dlam == pytest.approx((lp - lm) / (2 * step), rel=1e-6)
         assert dlam > 0
@@ -181,12 +192,12 @@ def test_monotone_in_leg_stiffness_and_mass_centre_height():
 def test_mixed_symbolic_and_float_inputs_agree():
     """One physics function on floats and symbols alike: a symbolic k (or a) with the other
     inputs floats gives the float call's K exactly."""
-    ref = dm.rest_stiffness_matrix(2.0, 1.0, 2.0, 1e6, 400.0, 9.0)
+    ref = rest_stiffness(2.0, 1.0, 2.0, 1e6, 400.0, 9.0)
     for i, value in ((3, 1e6), (0, 2.0)):
         s = ca.SX.sym("s")
         args = [2.0, 1.0, 2.0, 1e6, 400.0, 9.0]
         args[i] = s
-        fn = ca.Function("K", [s], [dm.rest_stiffness_matrix(*args)])
+        fn = ca.Function("K", [s], [rest_stiffness(*args)])
         assert np.max(np.abs(np.asarray(fn(value)) - ref)) <= 1e-12 * np.max(np.abs(ref))
 
 
@@ -194,4 +205,4 @@ def test_other_home_yaw_rejected():
     """The closed form needs congruent legs and three mirror planes: other yaws are refused
     with the field named, not silently wrong."""
     with pytest.raises(ValueError, match="home_yaw_rad"):
-        dm.rest_stiffness_matrix(2.0, 1.0, 2.0, 1e6, 400.0, 9.0, home_yaw_rad=0.5)
+        rest_stiffness(2.0, 1.0, 2.0, 1e6, 400.0, 9.0, home_yaw_rad=0.5)

@@ -12,7 +12,7 @@ import numpy as np
 
 from sailopt import backend as bk
 
-from ..problems import design_nlp as dn
+from ..problems import design as dn
 
 
 class _TimeUp(Exception):
@@ -27,7 +27,7 @@ def slsqp(nlp: dn.DesignNLP, params, limits, bounds, x0_phys, time_limit_s: floa
 
     fg_fn = ca.Function("fg", [nlp.nlp["x"], nlp.nlp["p"]], [nlp.nlp["f"], nlp.nlp["g"]])
     lbx, ubx = nlp.x_bounds(bounds)
-    lbg, ubg = nlp._row_bounds(limits)
+    lbg, ubg = nlp.row_bounds(limits)
     start = time.perf_counter()
     last = {"z": np.clip(x0_phys, lbx, ubx) / nlp.x_scale, "iterations": 0}
     cache: dict[bytes, tuple[float, np.ndarray]] = {}
@@ -93,7 +93,7 @@ def bench_design(spec: dn.DesignSpec, params, limits, bounds, design0,
                  bin_counts=(5, 10, 20, 40), n_extra_starts: int = 2) -> dict:
     """The quasi-static NLP: IPOPT against SLSQP from the same start (module docstring), from
     the study's start and from ``n_extra_starts`` perturbed start designs
-    (:func:`design_nlp.perturbed_designs` through :func:`design_nlp.initial_guess`: SLSQP's
+    (:func:`design.perturbed_designs` through :func:`design.initial_guess`: SLSQP's
     iteration count is sensitive to its path, so one start is one sample); the ratio
     reported is the median over the starts where both converged to the same optimum (objectives
     within 1e-4 relative). Plus the wall time at ``bin_counts`` wind bins and the
@@ -139,7 +139,7 @@ def bench_periodic_design(spec: dn.DesignSpec, params, limits, bounds, design0,
     qs = dn.solve_design(dn.qs_spec(spec), params, limits, bounds, design0)
     x0 = dn.periodic_start(nlp, qs, bounds, params)
     held = dict(bounds) | {n: (float(v), float(v)) for n, v in
-                           zip(dn.DESIGN_NAMES, x0[:len(dn.DESIGN_NAMES)], strict=True)}
+                           zip(dn.DESIGN_NAMES, nlp.layout.design_part(x0), strict=True)}
     start = nlp.solve(params, limits, held, x0)
     if not start.ok:
         return {"error": f"orbits at the quasi-static design: {start.return_status}"}

@@ -97,7 +97,11 @@ class RingWingAero:
     Blend: C = (1 − s) C_a + s C_s with s = :func:`stall_fraction`.  Defaults: disc planform AR,
     C_D0 = 0.05 (thick section at low Re, physics.md gives 0.01–0.05), e = 0.8, β_M = 10° (seed 000
     §3.1), w = 0.02 rad, f = 0.4, ΔC_D,base = 0.1, C_D,90 = 1.2: placeholders until fitted to the
-    tunnel data (seed 000 Fig. 2).  Valid for |θ| ≤ 90°."""
+    tunnel data (seed 000 Fig. 2).  Valid for |θ| ≤ 90°.
+
+    Any field may be a CasADi symbol (the design NLP's aspect ratio and stall angle follow its
+    D, d, h); :meth:`coefficients` then returns CasADi expressions and only numeric fields are
+    validated."""
 
     aspect_ratio: float = 4.0 / math.pi
     zero_lift_drag_coefficient: float = 0.05
@@ -110,6 +114,9 @@ class RingWingAero:
     reference_area_kind: str = "planform"
 
     def __post_init__(self):
+        if self.symbolic:  # an NLP's design variables: only numbers are validated
+            check_reference_area_kind(self.reference_area_kind)
+            return
         for name in ("aspect_ratio", "oswald_efficiency", "stall_width_rad",
                      "normal_drag_coefficient"):
             _check_positive(name, getattr(self, name))
@@ -134,14 +141,23 @@ class RingWingAero:
         return cls(**(params | overrides))
 
     @property
-    def lift_slope_per_rad(self) -> float:
+    def symbolic(self) -> bool:
+        """True when any field is a CasADi symbol."""
+        return bk.is_symbolic(*(getattr(self, f) for f in self.__dataclass_fields__))
+
+    @property
+    def lift_slope_per_rad(self):
+        """Helmbold's lift slope C_Lα (1/rad) at the model's aspect ratio."""
         return helmbold_lift_slope_per_rad(self.aspect_ratio)
 
     def coefficients(self, incidence_rad):
         """(c_lift, c_drag) on the planform area at ``incidence_rad`` (rad, |θ| ≤ π/2)."""
         _check_incidence(incidence_rad)
-        theta = incidence_rad if bk.is_symbolic(incidence_rad) else np.asarray(incidence_rad,
-                                                                                 dtype=float)
+        symbolic = self.symbolic
+        # a numeric incidence stays a float beside symbolic fields (a numpy array would turn
+        # the CasADi products into object arrays)
+        theta = incidence_rad if bk.is_symbolic(incidence_rad) or symbolic else np.asarray(
+            incidence_rad, dtype=float)
         slope = self.lift_slope_per_rad
         beta = self.stall_angle_rad
         cd0 = self.zero_lift_drag_coefficient
@@ -149,7 +165,8 @@ class RingWingAero:
         lift_attached = slope * theta
         drag_attached = cd0 + lift_attached**2 / (math.pi * self.oswald_efficiency
                                                   * self.aspect_ratio)
-        lift_peak = self.post_stall_lift_fraction * slope * beta / math.sin(2.0 * beta)
+        sin_2beta = bk.sin(2.0 * beta) if bk.is_symbolic(beta) else math.sin(2.0 * beta)
+        lift_peak = self.post_stall_lift_fraction * slope * beta / sin_2beta
         lift_separated = lift_peak * bk.sin(2.0 * theta)
         drag_separated = (cd0 + self.post_stall_base_drag_coefficient
                           + self.normal_drag_coefficient * bk.sin(theta) ** 2)

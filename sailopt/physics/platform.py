@@ -26,7 +26,10 @@ Seed 000 §3.2–3.3 (eqs. 12–18) and the project's manipulator reference. Con
 * **Twists**: small displacements δx = [δp; δθ] move the pose to (p + δp, exp(skew δθ)·R).
 
 Every function works on floats/numpy and on CasADi SX/MX except the SVD-based conditioning
-measures, the workspace sampler and the singular-pose check, which are numpy-only by nature.
+measures, the workspace sampler and the singular-pose check, which are numpy-only by nature. An
+octahedral platform's sides and height may themselves be CasADi symbols (the design NLP's
+variables): :meth:`PlatformGeometry.octahedral` then validates nothing numeric and every
+kinematic function returns CasADi expressions.
 Vectors come back 1-D (numpy) or as columns (CasADi); per-leg quantities are ordered like
 ``geom.legs``.
 """
@@ -63,6 +66,13 @@ DEFAULT_HOME_YAW_RAD = math.pi / 3
 SINGULAR_CONDITION_LIMIT = 1e10
 # σ_min below this fraction of σ_max is reported as κ = inf (a few ulps of σ_max).
 _RANK_TOL = 64 * np.finfo(float).eps
+# unit-circumradius node directions of the octahedral platform (before the home yaw): a platform
+# with symbolic sides scales these by its sides, side × (R · unit), the order of operations the
+# design NLP's graph was built with (its shipped optimum reproduces bit for bit)
+_LOWER_UNIT = np.vstack([np.cos(np.radians([120.0, 0.0, 240.0])),
+                         np.sin(np.radians([120.0, 0.0, 240.0])), np.zeros(3)]) / math.sqrt(3.0)
+_UPPER_UNIT = np.vstack([np.cos(np.radians([240.0, 0.0, 120.0])),
+                         np.sin(np.radians([240.0, 0.0, 120.0])), np.zeros(3)]) / math.sqrt(3.0)
 
 
 class SingularPoseError(ValueError):
@@ -116,7 +126,8 @@ class PlatformGeometry:
     ``lower_nodes_m`` (3×n) in the base frame; ``upper_nodes_local_m`` (3×m) about the upper
     centroid with the home yaw already applied; ``legs`` six (lower, upper) index pairs;
     ``height_m`` the home height of the upper centroid; ``home_yaw_rad``, ``upper_side_m`` and
-    ``lower_side_m`` are set for octahedral platforms and ``None`` for general ones.
+    ``lower_side_m`` are set for octahedral platforms and ``None`` for general ones. Sides and
+    height may be CasADi symbols (:attr:`symbolic`, octahedral platforms only).
     """
 
     lower_nodes_m: np.ndarray
@@ -129,6 +140,9 @@ class PlatformGeometry:
     lower_side_m: float | None = None
 
     def __post_init__(self):
+        if self.symbolic:  # design variables: only the incidence is checked
+            object.__setattr__(self, "legs", _leg_pairs(self.legs, 3, 3))
+            return
         lower = _node_array("lower_nodes_m", self.lower_nodes_m)
         upper = _node_array("upper_nodes_local_m", self.upper_nodes_local_m)
         object.__setattr__(self, "lower_nodes_m", lower)
@@ -155,7 +169,14 @@ class PlatformGeometry:
     ) -> PlatformGeometry:
         """Equilateral upper (side ``a_m``) and lower (side ``b_m``) triangles, labelled as in
         seed 000 eq. 12, upper nodes turned by ``home_yaw_rad`` about Z (default π/3: the
-        octahedral 3-3 platform in its central pose), home height ``height_m``."""
+        octahedral 3-3 platform in its central pose), home height ``height_m``. Sides and
+        height may be CasADi symbols (nodes are then CasADi matrices; nothing numeric is
+        validated but the home yaw and the legs)."""
+        if is_symbolic(a_m, b_m, height_m):
+            psi0 = float(home_yaw_rad)
+            upper = ca.DM(rot_z(psi0) @ _UPPER_UNIT)
+            return cls(b_m * ca.DM(_LOWER_UNIT), a_m * upper, tuple(legs), height_m,
+                       DEFAULT_LEG_NAMES, psi0, a_m, b_m)
         a = _positive("a_m", a_m)
         b = _positive("b_m", b_m)
         psi0 = float(home_yaw_rad)
@@ -179,8 +200,15 @@ class PlatformGeometry:
         return cls(lower_nodes_m, upper_nodes_local_m, tuple(legs), height_m, tuple(leg_names))
 
     @property
-    def home_position_m(self) -> np.ndarray:
-        """Upper centroid at home, (0, 0, H) in m."""
+    def symbolic(self) -> bool:
+        """True when the sides or the height are CasADi symbols."""
+        return is_symbolic(self.height_m, self.upper_side_m, self.lower_side_m)
+
+    @property
+    def home_position_m(self):
+        """Upper centroid at home, (0, 0, H) in m (a CasADi column when H is a symbol)."""
+        if is_symbolic(self.height_m):
+            return ca.vertcat(0.0, 0.0, self.height_m)
         return np.array([0.0, 0.0, self.height_m])
 
     @property
@@ -268,6 +296,11 @@ def _leg_geometry(geom: PlatformGeometry, p_m, R):
     p, R, sym = _pose(p_m, R)
     lo = [leg[0] for leg in geom.legs]
     up = [leg[1] for leg in geom.legs]
+    if geom.symbolic:
+        upper = (rot_z(geom.home_yaw_rad) @ _UPPER_UNIT)[:, up]
+        r = geom.upper_side_m * ca.mtimes(_ca(R), ca.DM(upper))
+        p = p if is_symbolic(p) else ca.DM(np.asarray(p, dtype=float))
+        return r, r + ca.repmat(p, 1, 6) - geom.lower_side_m * ca.DM(_LOWER_UNIT[:, lo]), True
     if sym:
         r = ca.mtimes(R, ca.DM(geom.upper_nodes_local_m[:, up]))
         d = r + ca.repmat(p, 1, 6) - ca.DM(geom.lower_nodes_m[:, lo])
@@ -291,6 +324,13 @@ def upper_nodes_world(geom: PlatformGeometry, p_m, R):
 def leg_vectors(geom: PlatformGeometry, p_m, R):
     """Leg vectors d_i = P_i − B_i from lower to upper node (3×6, m)."""
     return _leg_geometry(geom, p_m, R)[1]
+
+
+def node_offsets_and_leg_vectors(geom: PlatformGeometry, p_m, R):
+    """(r, d): the upper nodes' offsets r_i = R·p_i^U from the upper centroid and the leg
+    vectors d_i = P_i − B_i (both 3×6, m; CasADi matrices when anything is symbolic)."""
+    r, d, sym = _leg_geometry(geom, p_m, R)
+    return (_ca(r), _ca(d)) if sym else (r, d)
 
 
 def _lengths(d, sym: bool):
@@ -340,6 +380,13 @@ def _jacobian_parts(geom: PlatformGeometry, p_m, R):
     return J, r, u, L, sym
 
 
+def jacobian_and_lengths(geom: PlatformGeometry, p_m, R):
+    """(J 6×6, L (6) m): :func:`jacobian` and :func:`leg_lengths_m` from one leg geometry (one
+    expression graph when symbolic)."""
+    J, _, _, L, _ = _jacobian_parts(geom, p_m, R)
+    return J, L
+
+
 def jacobian(geom: PlatformGeometry, p_m, R):
     """Inverse-kinematics Jacobian (6×6): row i = [u_iᵀ, ((R p_i^U) × u_i)ᵀ], so that
     L̇ = J·[v_p; ω]; columns 0–2 dimensionless, 3–5 in m. Its transpose maps compressive leg
@@ -360,8 +407,9 @@ def leg_wrench_N(geom: PlatformGeometry, p_m, R, leg_forces_N):
 def homogenized_jacobian(J, characteristic_length_m):
     """J_h = [J_v, J_ω / L_c] (dimensionless; Gosselin & Angeles 1991): the rotational columns
     (m) divided by the characteristic length L_c (m) so singular values share one unit."""
-    Lc = _positive("characteristic_length_m", characteristic_length_m)
-    if is_symbolic(J):
+    Lc = (characteristic_length_m if is_symbolic(characteristic_length_m)
+          else _positive("characteristic_length_m", characteristic_length_m))
+    if is_symbolic(J, Lc):
         if J.shape != (6, 6):
             raise ValueError(f"J must be 6×6, got shape {J.shape}")
         return ca.horzcat(J[:, :3], J[:, 3:] / Lc)
@@ -409,10 +457,7 @@ def leg_forces_N(geom: PlatformGeometry, p_m, R, wrench):
     exceeds ``SINGULAR_CONDITION_LIMIT`` (1e10); symbolic: ``casadi.solve``."""
     J = jacobian(geom, p_m, R)
     if is_symbolic(J, wrench):
-        w = wrench if is_symbolic(wrench) else ca.DM(_numeric_vector("wrench", wrench, 6))
-        if w.numel() != 6:
-            raise ValueError(f"wrench must have 6 entries [F; M], got shape {w.shape}")
-        return ca.solve(_ca(J).T, -ca.reshape(w, 6, 1))
+        return leg_forces_from_jacobian_N(J, wrench)
     w = _numeric_vector("wrench", wrench, 6)
     kappa = condition_number(geom, p_m, R)
     if kappa > SINGULAR_CONDITION_LIMIT:
@@ -422,6 +467,28 @@ def leg_forces_N(geom: PlatformGeometry, p_m, R, wrench):
             f"{SINGULAR_CONDITION_LIMIT:.0e}; leg forces are not unique",
         )
     return np.linalg.solve(J.T, -w)
+
+
+def leg_forces_from_jacobian_N(J, wrench):
+    """Compression-positive leg forces (6, N) solving Jᵀ f = −w for a Jacobian already at hand
+    (:func:`jacobian`), symbolic (``casadi.solve``) or numeric (no singularity check: use
+    :func:`leg_forces_N` for that)."""
+    if is_symbolic(J, wrench):
+        w = wrench if is_symbolic(wrench) else ca.DM(_numeric_vector("wrench", wrench, 6))
+        if w.numel() != 6:
+            raise ValueError(f"wrench must have 6 entries [F; M], got shape {w.shape}")
+        return ca.solve(_ca(J).T, -(w if w.shape == (6, 1) else ca.reshape(w, 6, 1)))
+    return np.linalg.solve(np.asarray(J).T, -_numeric_vector("wrench", wrench, 6))
+
+
+def frobenius_condition_number(J, characteristic_length_m):
+    """κ_F = ‖J_h‖_F ‖J_h⁻¹‖_F of the homogenised Jacobian (-, :func:`homogenized_jacobian`):
+    smooth and ≥ κ₂ = σ_max/σ_min, so κ_F ≤ κ_max guarantees κ₂ ≤ κ_max (Gosselin & Angeles
+    1991 for J_h); symbolic or numeric, the design NLP's conditioning row."""
+    Jh = homogenized_jacobian(J, characteristic_length_m)
+    if is_symbolic(Jh):
+        return ca.sqrt(ca.sumsqr(Jh) * ca.sumsqr(ca.inv(Jh)))
+    return float(np.linalg.norm(Jh) * np.linalg.norm(np.linalg.inv(Jh)))
 
 
 def _mm(a, b):

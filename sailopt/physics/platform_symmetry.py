@@ -100,3 +100,19 @@ def distinct_legs(group: list[tuple[np.ndarray, tuple[int, ...]]],
                 kept.add((_key(vectors), i))
         out.append(legs)
     return out
+
+
+def symmetric_wind_direction_rad(alpha_rad: float) -> float:
+    """The wind direction in [π/6, π/2] that the octahedral platform's symmetry (home yaw π/3:
+    rotations by 2π/3 and mirror lines at π/6 + kπ/3, the dihedral group D3) maps α (rad) to.
+    A tilt of ±φ toward α with the wind from α then gives the same six leg lengths and forces,
+    permuted among the legs, as at the returned direction: a constraint on every leg at α holds
+    if and only if it holds at the representative."""
+    a = math.fmod(float(alpha_rad), 2.0 * math.pi / 3.0)
+    if a < 0.0:
+        a += 2.0 * math.pi / 3.0
+    if a < math.pi / 6.0:
+        a = math.pi / 3.0 - a
+    elif a > math.pi / 2.0:
+        a = math.pi - a
+    return a

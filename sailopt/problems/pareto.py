@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import design_nlp as dn
+from . import design as dn
 
 
 @dataclass
@@ -62,14 +62,14 @@ def _point(eps: float, sol: dn.DesignSolution, warm: bool, iterations: int,
 def rows_hold(nlp: dn.DesignNLP, sol: dn.DesignSolution, rel_tol: float = 1e-6) -> bool:
     """Every constraint row of ``sol`` (re-evaluated after the windage trim) within its bounds,
     to ``rel_tol`` of the row's scale — IPOPT's tolerance on the scaled rows."""
-    for (_, v, lo, hi, _), sc in zip(sol.rows, nlp._row_scale, strict=True):
+    for (_, v, lo, hi, _), sc in zip(sol.rows, nlp.row_scale, strict=True):
         slack = rel_tol * float(sc)
         if v < lo - slack or v > hi + slack:
             return False
     return True
 
 
-def epsilon_chain(spec: dn.DesignSpec, params, limits: dict, bounds: dict, design0: dict,
+def epsilon_chain(spec: dn.DesignSpec, site, limits: dict, bounds: dict, design0: dict,
                   epsilons: list[float], limit_name: str = "cost_budget", warm: bool = True,
                   done: list[FrontPoint] | None = None,
                   on_point: Callable[[FrontPoint], None] | None = None,
@@ -78,7 +78,8 @@ def epsilon_chain(spec: dn.DesignSpec, params, limits: dict, bounds: dict, desig
     ``warm``: each point starts from the previous converged point (x, λ_x, λ_g and IPOPT's warm
     start); a warm solve that fails is retried cold (its iterations count too). ``done``: points
     already computed (a resumed chain continues after them). ``n_starts``: start designs of
-    each cold solve (:func:`design_nlp.solve_design`)."""
+    each cold solve (:func:`sailopt.problems.design.solve_design`); ``site`` the
+    :class:`~sailopt.problems.design.Site`."""
     nlp = dn.design_nlp(spec)
     points = list(done or [])
     last = next((p for p in reversed(points) if p.ok), None)
@@ -86,14 +87,13 @@ def epsilon_chain(spec: dn.DesignSpec, params, limits: dict, bounds: dict, desig
         lim = dict(limits) | {limit_name: float(eps)}
         sol, iters, used_warm = None, 0, False
         if warm and last is not None:
-            sol = nlp.solve(params, lim, bounds, np.asarray(last.x), np.asarray(last.lam_x),
+            sol = nlp.solve(site, lim, bounds, np.asarray(last.x), np.asarray(last.lam_x),
                             np.asarray(last.lam_g), warm=True)
             iters, used_warm = sol.iterations, True
             if sol.ok:
-                dn.trim_windage(nlp, sol, params)
-                dn.tighten_leg_rate_bound(nlp, sol, params)
+                sol = dn.tighten_leg_rate_bound(nlp, dn.trim_windage(nlp, sol, site), site)
         if sol is None or not sol.ok:
-            cold = dn.solve_design(spec, params, lim, bounds, design0, n_starts=n_starts)
+            cold = dn.solve_design(spec, site, lim, bounds, design0, n_starts=n_starts)
             iters += sum(st["iterations"] for st in cold.stages)
             sol, used_warm = cold, False
         # a point whose rows do not hold after the post-solve trim is not a result

@@ -23,6 +23,7 @@ from ..physics.platform import (
     leg_lengths_m,
     tilt_pose,
 )
+from ..physics.station import Design
 from . import build
 from .results import load_tables
 
@@ -129,12 +130,13 @@ def _check_design(result: dict, study, tables: dict) -> list[Check]:
     drag-device bound."""
     from ..physics import platform as pf
     from ..physics import wind
+    from .design import model_constants
 
-    d = {k: v["value"] for k, v in result["design"].items() if isinstance(v, dict)}
+    design = Design.from_values(result["design"], constants=model_constants(study))
     lim = study.limits
-    geom = pf.PlatformGeometry.octahedral(d["upper_side_m"], d["lower_side_m"],
-                                          d["platform_height_m"])
-    stability, pivot = _check_rest(result, study, d)
+    geom = pf.PlatformGeometry.octahedral(design.upper_side_m, design.lower_side_m,
+                                          design.platform_height_m)
+    stability, pivot = _check_rest(result, study, design)
     n_alpha = 4 * study.n_wind_directions
     lmin, lmax, kmax = math.inf, -math.inf, 0.0
     beta = math.radians(lim.tilt_deg)
@@ -151,8 +153,8 @@ def _check_design(result: dict, study, tables: dict) -> list[Check]:
         _limit(f"shortest leg on {n_alpha}×11 poses", lmin, lower=lim.leg_length_min_m, unit="m"),
         _limit(f"longest leg on {n_alpha}×11 poses", lmax, upper=lim.leg_length_max_m, unit="m"),
     ]
-    if "leg_length_closed_m" in d:
-        closed, opened = d["leg_length_closed_m"], d["leg_length_open_m"]
+    if design.leg_length_closed_m is not None:
+        closed, opened = design.leg_length_closed_m, design.leg_length_open_m
         checks += [
             _limit(f"shortest leg on {n_alpha}×11 poses within the cylinder's closed length",
                    lmin, lower=closed, unit="m"),
@@ -170,54 +172,49 @@ def _check_design(result: dict, study, tables: dict) -> list[Check]:
                                           build.site_cdf(study.site)))
     checks.append(_reproduced("AEP from the power per bin", aep, result["kpis"]["aep_J"], "J"))
     if study.power_model == "periodic":
-        checks += _check_orbits(result, study, d)
+        checks += _check_orbits(result, study, design)
     return checks
 
 
-def _check_rest(result: dict, study, d: dict) -> tuple[list[Check], float]:
+def _check_rest(result: dict, study, design: Design) -> tuple[list[Check], float]:
     """The design as the 12-state model at rest (studies/design_full_model): every eigenvalue of
     M⁻¹K positive, the tilt mode's within the study's frequency limit, the wind-plane pair
     decoupled (the reduced models' premise) and the recorded pivot reproduced. Returns the
     checks and the recomputed pivot height (m), about which the poses are sampled."""
-    from .design import model_constants
     from .design_full_model import rest_stability, rest_tilt_mode
 
-    k = model_constants(study)
-    n = int(d["n_sails"])
-    rest = rest_stability(d, n, k)
-    mode = rest_tilt_mode(d, n, k)
+    rest = rest_stability(design)
+    mode, coupling = rest_tilt_mode(design)
     lam_min = min(rest["eigenvalues_rad2_s2"])
     floor = study.limits.rest_tilt_frequency_min_rad_s ** 2
     checks = [
         Check("6-DOF model at rest: smallest eigenvalue of M⁻¹K (stable if > 0)", lam_min, 0.0,
               "rad²/s²", bool(lam_min > 0.0)),
         _limit("6-DOF model at rest: tilt mode eigenvalue within the frequency limit",
-               mode["eigenvalue_rad2_s2"], lower=floor, unit="rad²/s²"),
+               mode.eigenvalue_rad2_s2, lower=floor, unit="rad²/s²"),
         _limit("wind-plane pair (translation, tilt) decoupled from the other directions",
-               mode["coupling"], upper=1e-9, unit="relative"),
-        _reproduced("tilt pivot height", mode["pivot_height_m"],
+               coupling, upper=1e-9, unit="relative"),
+        _reproduced("tilt pivot height", mode.pivot_height_m,
                     float(result["kpis"]["tilt_pivot_height_m"]), "m")]
-    return checks, mode["pivot_height_m"]
+    return checks, mode.pivot_height_m
 
 
-def _check_orbits(result: dict, study, d: dict) -> list[Check]:
+def _check_orbits(result: dict, study, design: Design) -> list[Check]:
     """Every recorded orbit re-simulated, with its Floquet multipliers (studies/orbit_check)."""
     from . import orbit_check
-    from .design import model_constants
 
     orbits = result.get("orbits")
     if not isinstance(orbits, list) or len(orbits) != len(study.bins.speeds()):
         return [Check("one recorded orbit per wind bin", float(len(orbits or [])),
                       float(len(study.bins.speeds())), "-", False)]
-    k = model_constants(study)
-    terms = orbit_check.tilt_terms(d, int(d["n_sails"]), study.n_wind_directions, k)
-    limits = d | {"spring_stroke_m": study.limits.spring_stroke_m}
+    terms = orbit_check.tilt_terms(design, study.n_wind_directions)
     rho = build.air_density_kg_m3(study.site)
-    checks = [_limit("largest tilt leg rate over every wind direction within G", terms["g_max"],
-                     upper=d["leg_rate_max_m_rad"], unit="m/rad")]
+    checks = [_limit("largest tilt leg rate over every wind direction within G",
+                     terms.leg_rate_max_m_rad, upper=design.leg_rate_max_m_rad, unit="m/rad")]
     for orbit in orbits:
         for name, value, limit, unit, ok in orbit_check.check_orbit(
-                orbit, terms, limits, k, rho, math.radians(study.limits.tilt_deg)):
+                orbit, terms, design, study.limits.spring_stroke_m, rho,
+                math.radians(study.limits.tilt_deg)):
             checks.append(Check(name, value, limit, unit, ok))
     return checks
 

@@ -8,13 +8,14 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import NamedTuple
 
 from ..config.loader import parse_study_dict
 from ..config.studies import DesignStudy
 from ..physics import platform as pf
 from ..physics import wind
-from ..problems import design_model as dm
-from ..problems import design_nlp as dn
+from ..physics.station import DESIGN_UNITS, Design, ModelConstants
+from ..problems import design as dn
 from ..problems.audit import audit_power, audit_summary, format_audit
 from . import build
 from . import design_orbits as do
@@ -27,13 +28,13 @@ _KWH_J = 3.6e6
 _AUDIT_AREA = "sail planform"
 
 
-def model_constants(study: DesignStudy) -> dm.ModelConstants:
+def model_constants(study: DesignStudy) -> ModelConstants:
     m, sh = study.model, study.site.shear
     if sh.law != "power":
         raise build.StudyInputError("site.shear.law: the design model uses the power law; "
                                     f"got {sh.law!r}")
     with build.section("model"):
-        return dm.ModelConstants(
+        return ModelConstants(
             crest_position=m.crest_position, zero_lift_drag_coefficient=m.zero_drag_coefficient,
             oswald_efficiency=m.oswald_efficiency, sail_areal_mass_kg_m2=m.sail_areal_mass_kg_m2,
             mast_linear_mass_kg_m=m.mast_linear_mass_kg_m, platform_mass_kg=m.platform_mass_kg,
@@ -45,8 +46,20 @@ def model_constants(study: DesignStudy) -> dm.ModelConstants:
             cost_per_leg_kJ=m.cost_per_leg_kJ)
 
 
-def problem_inputs(study: DesignStudy):
-    """(specs per n_sails, params, limits, bounds, start) of the NLP from the study."""
+class DesignInputs(NamedTuple):
+    """What the design NLP takes from a study: one spec per sail count, the site, the limits
+    (by :data:`~sailopt.problems.design.LIMITS` name, SI), the variable bounds (by variable
+    name, SI) and the start design (by design-value name, SI)."""
+
+    specs: list[dn.DesignSpec]
+    site: dn.Site
+    limits: dict[str, float]
+    bounds: dict[str, tuple[float, float]]
+    start: dict[str, float]
+
+
+def problem_inputs(study: DesignStudy) -> DesignInputs:
+    """The NLP's inputs (:class:`DesignInputs`) from a validated design or Pareto study."""
     k = model_constants(study)
     site = study.site
     specs = [dn.DesignSpec(n_sails=n, bin_speeds_m_s=study.bins.speeds(),
@@ -64,8 +77,8 @@ def problem_inputs(study: DesignStudy):
         dist = (site.wind.scale_m_s, site.wind.shape)
     cls = wind.iec61400_2_class(site.iec_class)
     v_e50 = float(wind.extreme_wind_ve50_m_s(cls, 1.0, 1.0))  # at hub height; sheared in the NLP
-    params = [build.air_density_kg_m3(site), *dist, v_e50, study.limits.load_safety_factor,
-              study.limits.windage_rate_max_per_s]
+    nlp_site = dn.Site(build.air_density_kg_m3(site), *dist, v_e50,
+                       study.limits.load_safety_factor, study.limits.windage_rate_max_per_s)
     lim = study.limits
     # the NLP samples n_wind_directions; the margin covers the leg-length peaks between samples
     # (the certificate checks the true limits on a 4× denser grid)
@@ -90,24 +103,22 @@ def problem_inputs(study: DesignStudy):
     tilt_nodes = study.tilt_rad * (1.0 - per.node_margin)
     bounds["tilt_rad"] = (-tilt_nodes, tilt_nodes)
     bounds["tilt_rate_rad_s"] = (-per.tilt_rate_max_rad_s, per.tilt_rate_max_rad_s)
-    return specs, params, limits, bounds, study.start.model_dump()
+    return DesignInputs(specs, nlp_site, limits, bounds, study.start.model_dump())
 
 
 def _bins(sol: dn.DesignSolution, spec: dn.DesignSpec):
-    nb = len(dn.DESIGN_NAMES)
-    return [(v, sol.x[nb + 3 * j], sol.x[nb + 3 * j + 1], sol.x[nb + 3 * j + 2])
-            for j, v in enumerate(spec.bin_speeds_m_s)]
+    return list(zip(spec.bin_speeds_m_s, *(sol.bin_values(n) for n in (
+        "amplitude_rad", "windage", "preload_m")), strict=True))
 
 
-def _platform_check(sol: dn.DesignSolution, spec: dn.DesignSpec, params):
+def _platform_check(design: Design, spec: dn.DesignSpec, pivot_height_m: float):
     """Poses table and worst values from physics.platform at the optimum (independent path)."""
-    a, b, H = (sol.value(n) for n in ("upper_side_m", "lower_side_m", "platform_height_m"))
-    geom = pf.PlatformGeometry.octahedral(a, b, H, spec.constants.home_yaw_rad)
+    geom = design.platform()
     kappa = pf.condition_number(geom, *geom.home_pose)
     rows = []
     for al in spec.alphas_rad:
         for phi in (spec.tilt_limit_rad, -spec.tilt_limit_rad):
-            p, R = pf.tilt_pose(geom, al, phi, sol.outputs["pivot_height_m"])
+            p, R = pf.tilt_pose(geom, al, phi, pivot_height_m)
             lengths = pf.leg_lengths_m(geom, p, R)
             rows.append([math.degrees(al), math.degrees(phi), *lengths.tolist(),
                          pf.condition_number(geom, p, R)])
@@ -127,13 +138,41 @@ def _aep_shares(study, spec, out) -> list[float]:
     return shares
 
 
+def solution_kpis(sol: dn.DesignSolution, spec: dn.DesignSpec) -> dict:
+    """The key figures of a design solution, named by their units: AEP (J, kWh), cost proxy
+    (cost units), design leg force (N), power per bin (W), moving mass (kg), period (s; per bin
+    for the periodic model), mass-centre and pivot heights (m), tilt frequency at rest (rad/s),
+    total planform area (m²), breakdown angle (deg)."""
+    out = sol.outputs
+    return {"aep_J": out["aep_J"], "aep_kWh": out["aep_J"] / _KWH_J, "cost_proxy": out["cost"],
+            "peak_leg_force_N": sol.value("leg_force_design_N"),
+            "power_per_bin_W": list(out["power_W"]), "moving_mass_kg": out["mass_kg"],
+            "period_s": (list(out["orbit_period_s"]) if spec.periodic else out["period_s"]),
+            "power_model": spec.power_model, "mass_centre_height_m": out["mass_centre_m"],
+            "tilt_pivot_height_m": out["pivot_height_m"],
+            "rest_tilt_frequency_rad_s": math.sqrt(max(out["rest_tilt_eigenvalue_rad2_s2"], 0.0)),
+            "planform_area_total_m2": out["planform_area_m2"],
+            "breakdown_angle_deg": math.degrees(out["breakdown_angle_rad"])}
+
+
+def solution_constraints(sol: dn.DesignSolution, spec: dn.DesignSpec) -> list[dict]:
+    """Every constraint row family of a solution, folded to its worst row, as result.json
+    records them (IPOPT meets each row to 1e-6 of its scale: that is its tolerance)."""
+    row_scale = dn.design_nlp(spec).row_scale
+    return [constraint(n, v, None if not math.isfinite(lo) else lo,
+                       None if not math.isfinite(hi) else hi, un, tol=1e-6,
+                       abs_tol=1e-6 * float(sc))
+            for n, v, lo, hi, un, sc in do.folded_rows(sol.rows, row_scale)]
+
+
 def design_start(payload: dict) -> dict:
     """One start design's whole solve for one sail count (a pure function of the payload, so a
     Dask worker, a resumed run and a serial run give the same solution)."""
     study = parse_study_dict(payload["study"], "design start")
-    specs, params, limits, bounds, _ = problem_inputs(study)
-    (spec,) = [s for s in specs if s.n_sails == int(payload["n_sails"])]
-    return dn.solve_start(spec, params, limits, bounds, payload["design"]).to_dict()
+    inputs = problem_inputs(study)
+    (spec,) = [s for s in inputs.specs if s.n_sails == int(payload["n_sails"])]
+    return dn.solve_start(spec, inputs.site, inputs.limits, inputs.bounds,
+                          payload["design"]).to_dict()
 
 
 def _start_mapper(study: DesignStudy, ex: Execution):
@@ -156,22 +195,18 @@ def _start_mapper(study: DesignStudy, ex: Execution):
 def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = False,
                execution: Execution | None = None, **_options):
     ex = execution or Execution(quiet=quiet)
-    specs, params, limits, bounds, start = problem_inputs(study)
+    specs, site, limits, bounds, start = problem_inputs(study)
     with build.section("design"):
-        best, sols = dn.best_over_sail_counts(specs, params, limits, bounds, start,
+        best, sols = dn.best_over_sail_counts(specs, site, limits, bounds, start,
                                               n_starts=study.n_starts,
                                               map_starts=_start_mapper(study, ex))
     shown = best or min(sols, key=lambda s: sum(e for _, e in s.violations()))
     spec = specs[[s.n_sails for s in sols].index(shown.n_sails)]
-    rho = params[0]
+    rho = site.air_density_kg_m3
     out = shown.outputs
-    # IPOPT meets each row to its tolerance on the SCALED row: allow 1e-6 of the row's scale
-    row_scale = dn.design_nlp(spec)._row_scale
-    constraints = [constraint(n, v, None if not math.isfinite(lo) else lo,
-                              None if not math.isfinite(hi) else hi, un, tol=1e-6,
-                              abs_tol=1e-6 * float(sc))
-                   for n, v, lo, hi, un, sc in do.folded_rows(shown.rows, row_scale)]
-    kappa, pose_rows = _platform_check(shown, spec, params)
+    constraints = solution_constraints(shown, spec)
+    design_of = shown.design(model_constants(study))
+    kappa, pose_rows = _platform_check(design_of, spec, out["pivot_height_m"])
     constraints.append(constraint("condition number at home (numpy SVD re-check)", kappa, None,
                                   study.limits.condition_number_max, "-"))
     constraints.append(constraint("leg force design within rating",
@@ -195,10 +230,9 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
     status = ("feasible" if not failures else "infeasible" if shown.status == "infeasible"
               else "not_converged" if not shown.ok else "infeasible")
     # the 6-DOF model at rest (the 12-state linearization, not the NLP graph) re-checks stability
-    rest, flags = rest_check({n: shown.value(n) for n in dn.DESIGN_NAMES}, shown.n_sails,
-                             model_constants(study))
-    units = dict(zip(dn.DESIGN_NAMES, [u for _, u, _ in dn.DESIGN_VARIABLES], strict=True))
-    design = {name: quantity(shown.value(name), units[name]) for name in dn.DESIGN_NAMES}
+    rest, flags = rest_check(design_of)
+    design = {name: quantity(value, DESIGN_UNITS[name])
+              for name, value in design_of.to_values().items()}
     design["n_sails"] = quantity(shown.n_sails, "-")
     if spec.periodic:
         orbit_list = do.orbits(shown, spec)
@@ -209,18 +243,10 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
         design["schedule"] = [{"wind_speed_m_s": v, "amplitude_deg": math.degrees(beta),
                                "windage": u, "preload_m": s}
                               for v, beta, u, s in _bins(shown, spec)]
-    kpis = {"aep_J": out["aep_J"], "aep_kWh": out["aep_J"] / _KWH_J, "cost_proxy": out["cost"],
-            "peak_leg_force_N": shown.value("leg_force_design_N"),
-            "power_per_bin_W": list(out["power_W"]), "moving_mass_kg": out["mass_kg"],
-            "period_s": (list(out["orbit_period_s"]) if spec.periodic else out["period_s"]),
-            "power_model": spec.power_model, "mass_centre_height_m": out["mass_centre_m"],
-            "tilt_pivot_height_m": out["pivot_height_m"],
-            "rest_tilt_frequency_rad_s": math.sqrt(max(out["rest_tilt_eigenvalue_rad2_s2"], 0.0)),
-            "planform_area_total_m2": out["planform_area_m2"],
-            "breakdown_angle_deg": math.degrees(out["breakdown_angle_rad"]),
-            "condition_number_home": kappa, "objective": study.objective,
-            "by_n_sails": {str(s.n_sails): {"status": s.return_status,
-                                            "objective": s.objective_value} for s in sols}}
+    kpis = solution_kpis(shown, spec) | {
+        "condition_number_home": kappa, "objective": study.objective,
+        "by_n_sails": {str(s.n_sails): {"status": s.return_status,
+                                        "objective": s.objective_value} for s in sols}}
     solver = {"name": "ipopt (CasADi nlpsol, exact Hessian, MUMPS)", "status": shown.return_status,
               "iterations": sum(st["iterations"] for st in shown.stages),
               "stages": [{k: v for k, v in st.items() if k != "wall_time_s"}

@@ -8,8 +8,8 @@ import re
 
 import numpy as np
 
-from ..problems import design_nlp as dn
-from ..problems import design_periodic as dp
+from ..problems import design as dn
+from ..problems.design.periodic import node_times_s
 
 _NODE = re.compile(r"(, (?:node|interval) \d+| \[\d+\])")
 
@@ -21,12 +21,13 @@ def orbits(sol: dn.DesignSolution, spec: dn.DesignSpec) -> list[dict]:
     (enough for ``sailopt check`` to re-simulate each orbit)."""
     N, K = spec.n_intervals, spec.degree
     out = []
-    for j, sl in enumerate(dn.bin_slices(spec)):
-        T, s, Z, U, _ = dp.bin_parts(sol.x[sl], N, K)
+    layout = spec.layout()
+    for j in range(spec.n_bins):
+        T, s, Z, U, _ = dn.bin_parts(layout.bin_block(sol.x, j), N, K)
         out.append({"wind_speed_m_s": float(spec.bin_speeds_m_s[j]), "period_s": T,
                     "preload_m": s,
                     "neutral_tilt_rad": float(sol.outputs["neutral_tilt_rad"][j]),
-                    "node_time_s": dp.node_times_s(T, N, K).tolist(),
+                    "node_time_s": node_times_s(T, N, K).tolist(),
                     "tilt_rad": Z[0].tolist(), "tilt_rate_rad_s": Z[1].tolist(),
                     "windage": U[0].tolist(),
                     "floquet_radius_nlp": float(sol.outputs["floquet_radius"][j]),

@@ -1,18 +1,19 @@
 """The certificate's checks of a ``periodic`` design's orbits, without the NLP's graph.
 
-The tilt model's coefficients are rebuilt from the recorded design: the tilt mode (pivot height,
+The tilt model's coefficients are rebuilt from the recorded design
+(:meth:`sailopt.physics.station.Design.tilt_terms` on numbers): the tilt mode (pivot height,
 inertia about the pivot, eigenvalue) from the 12-state model's linearization at rest
 (:func:`design_full_model.rest_tilt_mode`, scipy's eigensolver, not the NLP's closed form); the
 tilt leg rates g about that pivot from :mod:`sailopt.physics.platform`'s numeric Jacobian at
-home (on the NLP's wind directions for the averaged coefficients; the largest |g_i| over every
-direction exactly, |(g_i(0), g_i(π/2))|). Each orbit is re-simulated from its recorded x(0) over its
-recorded period with SciPy's adaptive DOP853 (rtol 1e-10), interval by interval with the
-recorded windage, the electrical energy integrated as a third state. Checked: the orbit closes,
-tilt within β and β_M, spring deflection and leg force within their limits on 32 samples per
-interval,
-cycle power equal to the NLP's within :data:`POWER_REL_TOL`, and the Floquet multipliers of the
-monodromy matrix (central differences of the flow map) inside the unit circle: the windage
-schedule is a function of time, so the cycle is a forced one and every multiplier must be.
+home (on the NLP's wind directions for the averaged coefficients, |g_i| exactly in the friction;
+the largest |g_i| over every direction exactly, |(g_i(0), g_i(π/2))|). Each orbit is
+re-simulated from its recorded x(0) over its recorded period with SciPy's adaptive DOP853 (rtol
+1e-10), interval by interval with the recorded windage, the electrical energy integrated as a
+third state. Checked: the orbit closes, tilt within β and β_M, spring deflection and leg force
+within their limits on 32 samples per interval, cycle power equal to the NLP's within
+:data:`POWER_REL_TOL`, and the Floquet multipliers of the monodromy matrix (central differences
+of the flow map) inside the unit circle: the windage schedule is a function of time, so the
+cycle is a forced one and every multiplier must be.
 """
 
 from __future__ import annotations
@@ -22,11 +23,9 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..physics import platform as pf
-from ..physics import sail as sailmod
+from ..physics import tilt as tm
 from ..physics.limits import drag_device_power_coefficient_max
-from ..problems import design_model as dm
-from ..problems import design_periodic as dp
+from ..physics.station import Design, TiltTerms
 from .design_full_model import rest_tilt_mode
 
 CLOSURE_TOL = 1e-3
@@ -42,32 +41,12 @@ the certificate's limit."""
 SAMPLES_PER_INTERVAL = 32
 
 
-def _g_vectors(geom, pivot_m: float, alphas) -> np.ndarray:
-    J = pf.jacobian(geom, *geom.home_pose)
-    return np.array([dm.tilt_leg_rates(J, pivot_m, a) for a in alphas])
-
-
-def tilt_terms(d: dict, n_sails: int, n_alpha: int, k: dm.ModelConstants) -> dict:
-    """Numeric tilt-model terms of a recorded design (module docstring)."""
-    geom = pf.PlatformGeometry.octahedral(d["upper_side_m"], d["lower_side_m"],
-                                          d["platform_height_m"], k.home_yaw_rad)
-    D, dd, h, Lm = (d[n] for n in ("outer_diameter_m", "inner_diameter_m", "section_height_m",
-                                   "mast_length_m"))
-    mode = rest_tilt_mode(d, n_sails, k)
-    pivot = mode["pivot_height_m"]
-    g = _g_vectors(geom, pivot, [2 * math.pi * i / n_alpha for i in range(n_alpha)])
-    # g(α) is linear in (cos α, sin α): the exact largest |g_i| over all directions
-    g_0, g_90 = _g_vectors(geom, pivot, [0.0, 0.5 * math.pi])
-    sum_g2 = float(np.mean(np.sum(g**2, axis=1)))
-    return {"inertia": mode["inertia_kg_m2"],
-            "K_phi": mode["eigenvalue_rad2_s2"] * mode["inertia_kg_m2"],
-            "c_phi": d["damping_N_s_m"] * sum_g2,
-            "friction_moment": k.friction_N * float(np.mean(np.sum(np.abs(g), axis=1))),
-            "arm": Lm - pivot, "area": n_sails * sailmod.planform_area_m2(D, dd),
-            "aspect_ratio": sailmod.aspect_ratio(D, dd),
-            "beta_m": dm.breakdown_angle_rad(D, dd, h, k.crest_position),
-            "g_norm": math.sqrt(sum_g2), "g_max": float(np.max(np.hypot(g_0, g_90))),
-            "height_m": d["platform_height_m"] + Lm}
+def tilt_terms(design: Design, n_alpha: int) -> TiltTerms:
+    """Numeric tilt-model terms of a recorded design (module docstring) on ``n_alpha`` wind
+    directions."""
+    mode, _ = rest_tilt_mode(design)
+    return design.tilt_terms([2 * math.pi * i / n_alpha for i in range(n_alpha)], mode=mode,
+                             friction_smoothing_m_rad=0.0)
 
 
 def _flow(q, windage, t_knots, x0, k, dense=False):
@@ -76,8 +55,8 @@ def _flow(q, windage, t_knots, x0, k, dense=False):
     samples = [x.copy()]
 
     def rhs(_t, y, u):
-        dx = dp.tilt_rhs(y[:2], u, q, k)
-        return [dx[0], dx[1], float(dp.electrical_power_W(y, q))]
+        dx = tm.tilt_rhs(y[:2], u, q, k)
+        return [dx[0], dx[1], float(tm.electrical_power_W(y, q))]
 
     for i, u in enumerate(windage):
         sol = solve_ivp(rhs, (t_knots[i], t_knots[i + 1]), x, method="DOP853", rtol=1e-10,
@@ -91,27 +70,30 @@ def _flow(q, windage, t_knots, x0, k, dense=False):
     return x, np.array(samples)
 
 
-def check_orbit(orbit: dict, terms: dict, limits: dict, k: dm.ModelConstants,
+def check_orbit(orbit: dict, terms: TiltTerms, design: Design, spring_stroke_m: float,
                 rho: float, tilt_limit_rad: float) -> list[tuple[str, float, float, str, bool]]:
-    """(name, value, limit, unit, ok) rows of one recorded orbit."""
+    """(name, value, limit, unit, ok) rows of one recorded orbit (result.json's record) of
+    ``design`` with its tilt terms (:func:`tilt_terms`); spring stroke (m), ρ (kg/m³), the
+    study's tilt limit (rad)."""
+    k = design.constants
     v = orbit["wind_speed_m_s"]
     T = float(orbit["period_s"])
     windage = np.asarray(orbit["windage"], dtype=float)
     knots = T * np.arange(windage.size + 1) / windage.size
-    neutral = -float(orbit["preload_m"]) / terms["g_norm"]
-    v_sail = float(dm.wind_at_height_m_s(v, terms["height_m"], k))
-    q = dp.tilt_parameters(terms, v_sail, neutral, rho, k)
+    neutral = -float(orbit["preload_m"]) / terms.leg_rate_norm_m_rad
+    v_sail = float(tm.wind_at_height_m_s(v, terms.sail_height_m, k))
+    q = terms.parameters(v_sail, neutral, rho, k.generator_efficiency)
     x0 = np.array([orbit["tilt_rad"][0], orbit["tilt_rate_rad_s"][0]])
     end, samples = _flow(q, windage, knots, x0, k, dense=True)
-    scale = np.asarray(dp.TILT_STATE_SCALE)
+    scale = np.asarray(tm.TILT_STATE_SCALE)
     closure = float(np.max(np.abs(end[:2] - x0) / scale))
     power = end[2] / T
     rel = samples[:, 0] - neutral
-    G = terms["g_max"]
+    G = terms.leg_rate_max_m_rad
     deflection = G * float(np.max(np.abs(rel)))
-    force = G * float(np.max(np.abs(limits["stiffness_N_m"] * rel
-                                    + limits["damping_N_s_m"] * samples[:, 1])))
-    force += limits["leg_force_static_N"]
+    force = G * float(np.max(np.abs(design.stiffness_N_m * rel
+                                    + design.damping_N_s_m * samples[:, 1])))
+    force += design.leg_force_static_N
     M = np.zeros((2, 2))
     for i in range(2):
         h = 1e-6 * scale[i]
@@ -125,21 +107,20 @@ def check_orbit(orbit: dict, terms: dict, limits: dict, k: dm.ModelConstants,
     tilt = float(np.max(np.abs(samples[:, 0])))
     recorded = float(orbit["mean_power_W"])
     power_err = abs(power - recorded)
-    theta = float(np.max(np.abs(dp.incidence_rad(samples[:, 0], samples[:, 1], q))))
-    c_drag = float(dm.ring_wing_coefficients(theta, terms["aspect_ratio"], terms["beta_m"],
-                                             k)[1])
-    bound = drag_device_power_coefficient_max(c_drag) * 0.5 * rho * terms["area"] * v_sail**3
+    theta = float(np.max(np.abs(tm.incidence_rad(samples[:, 0], samples[:, 1], q))))
+    c_drag = float(k.ring_wing(terms.aspect_ratio, terms.stall_angle_rad).coefficients(theta)[1])
+    bound = drag_device_power_coefficient_max(c_drag) * 0.5 * rho * terms.area_m2 * v_sail**3
     return [
         (f"{tag}: closes after one period (re-simulated, DOP853)", closure, CLOSURE_TOL,
          "state scales", closure <= CLOSURE_TOL),
         (f"{tag}: tilt within the tilt limit", tilt, tilt_limit_rad, "rad",
          tilt <= tilt_limit_rad * (1 + 1e-6)),
-        (f"{tag}: tilt within the breakdown angle", tilt, terms["beta_m"], "rad",
-         tilt <= terms["beta_m"] * (1 + 1e-6) + 1e-6),
-        (f"{tag}: spring deflection within stroke", deflection, limits["spring_stroke_m"], "m",
-         deflection <= limits["spring_stroke_m"] * (1 + 1e-6)),
+        (f"{tag}: tilt within the breakdown angle", tilt, terms.stall_angle_rad, "rad",
+         tilt <= terms.stall_angle_rad * (1 + 1e-6) + 1e-6),
+        (f"{tag}: spring deflection within stroke", deflection, spring_stroke_m, "m",
+         deflection <= spring_stroke_m * (1 + 1e-6)),
         (f"{tag}: leg force (static + swing) within design force", force,
-         limits["leg_force_design_N"], "N", force <= limits["leg_force_design_N"] * (1 + 1e-6)),
+         design.leg_force_design_N, "N", force <= design.leg_force_design_N * (1 + 1e-6)),
         (f"{tag}: cycle power matches the NLP ({recorded:.4g} W)", power_err,
          POWER_REL_TOL * abs(recorded) + 1e-4, "W",
          power_err <= POWER_REL_TOL * abs(recorded) + 1e-4),

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from ..config.loader import parse_study_dict
 from ..config.studies import ParetoStudy
+from ..physics.station import Design
 from ..problems.audit import audit_power, audit_summary
 from ..problems.pareto import FrontPoint, epsilon_chain, mark_front
 from . import build
@@ -55,7 +56,7 @@ def pareto_chain(payload: dict, base_dir: Path | None = None, store: Path | None
     """All ε points of one sail count (a pure function of the payload and the stored points)."""
     study = parse_study_dict(payload["study"], "pareto chain")
     n = int(payload["n_sails"])
-    specs, params, limits, bounds, start = problem_inputs(study)
+    specs, site, limits, bounds, start = problem_inputs(study)
     (spec,) = [s for s in specs if s.n_sails == n]
     key = {"study": payload["study"], "n_sails": n}
     done = [FrontPoint.from_dict(d) for d in payload.get("done", [])]
@@ -68,7 +69,7 @@ def pareto_chain(payload: dict, base_dir: Path | None = None, store: Path | None
         done_and_new.append(point)
 
     done_and_new = list(done)
-    epsilon_chain(spec, params, limits, bounds, start, study.pareto.values(),
+    epsilon_chain(spec, site, limits, bounds, start, study.pareto.values(),
                   study.pareto.limit, study.pareto.warm_start, done, keep, study.n_starts)
     return {"points": [p.to_dict() for p in done_and_new]}
 
@@ -138,8 +139,8 @@ def run_pareto(study: ParetoStudy, base_dir: Path | None = None, quiet: bool = F
     if audit["verdict"] != "pass":
         failures.append("physics audit")
     status = ("feasible" if not failures else "not_converged" if n_failed else "infeasible")
-    rest, flags = (None, []) if chosen is None else rest_check(
-        front[chosen].design, front[chosen].n_sails, model_constants(study))
+    rest, flags = (None, []) if chosen is None else rest_check(Design.from_values(
+        front[chosen].design, n_sails=front[chosen].n_sails, constants=model_constants(study)))
     result = {
         "study": study_json, "kind": study.kind, "status": status,
         "design": {"chosen_point": quantity(chosen, "-", "index of the chosen design on the front "

@@ -1,5 +1,7 @@
-"""Quasi-static power and load model of the station, smooth in every design variable (the seeds'
-cycle method made consistent), for the design NLP of :mod:`sailopt.problems.design_nlp`.
+"""The station reduced to its tilt mode: the quasi-static cycle, the 6×6 stiffness at rest and its
+lowest tilt mode, and the planar tilt dynamics of the periodic model; smooth in every design
+variable (the seeds' cycle method made consistent), on floats and CasADi symbols alike, for the
+design NLP of :mod:`sailopt.problems.design` and the certificate's re-checks.
 
 **Cycle.** In a wind bin V_j (at the sail's height) the working body swings in the wind plane
 between −β_j and +β_j about the pivot P of its lowest tilt mode at rest (the seeds swing it about
@@ -45,9 +47,12 @@ static envelope to the springs instead makes them stiff enough that the period f
 the windage actuator can follow, and the optimiser finds no swing at all (measured: zero AEP for
 spring strokes of 0.3, 1 and 2 m).
 
-Platform kinematics here take the octahedral platform's sides a, b (m) as numbers OR symbols
-(:mod:`sailopt.physics.platform` needs numeric node arrays); they mirror
-``platform.leg_lengths_m``/``jacobian``/``tilt_pose`` exactly (checked in the tests).
+**Tilt dynamics (periodic model).** x = [φ, φ̇]: I_P φ̈ = M_a(φ, φ̇, u) − K_φ (φ − φ_n) − c_φ φ̇
+− F_φ tanh(φ̇/ω_ε) with the apparent-wind moment M_a of :func:`aero_moment_Nm`
+(:mod:`sailopt.problems.design.periodic` states the model and its assumptions).
+
+Platform kinematics come from :mod:`sailopt.physics.platform`, whose octahedral platform takes
+symbolic sides; the station's design and its tilt terms from :mod:`sailopt.physics.station`.
 """
 
 from __future__ import annotations
@@ -60,18 +65,18 @@ import numpy as np
 
 from sailopt import backend as bk
 from sailopt.physics import sail as sailmod
-from sailopt.physics.aero import FLAT_PLATE_NORMAL_DRAG, helmbold_lift_slope_per_rad
+from sailopt.physics.aero import FLAT_PLATE_NORMAL_DRAG, RingWingAero
 from sailopt.physics.body import GRAVITY_M_S2
 from sailopt.physics.limits import drag_device_power_coefficient_max
-from sailopt.physics.platform import DEFAULT_HOME_YAW_RAD, DEFAULT_LEGS
-from sailopt.physics.rotations import rot_z, skew
+from sailopt.physics.platform import (
+    DEFAULT_HOME_YAW_RAD,
+    PlatformGeometry,
+    node_offsets_and_leg_vectors,
+)
+from sailopt.physics.rotations import skew
 
 GAUSS_NODES, GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(6)
 _SPEED_EPS_M_S = 1e-3  # smoothing of |V − v̄| (m/s): the signed dynamic pressure stays C^∞
-_LOWER_UNIT = np.vstack([np.cos(np.radians([120.0, 0.0, 240.0])),
-                         np.sin(np.radians([120.0, 0.0, 240.0])), np.zeros(3)]) / math.sqrt(3.0)
-_UPPER_UNIT = np.vstack([np.cos(np.radians([240.0, 0.0, 120.0])),
-                         np.sin(np.radians([240.0, 0.0, 120.0])), np.zeros(3)]) / math.sqrt(3.0)
 
 
 @dataclass(frozen=True)
@@ -117,8 +122,19 @@ class ModelConstants:
         if not 0.0 < self.crest_position < 1.0:
             raise ValueError(f"crest_position must lie in (0, 1), got {self.crest_position!r}")
 
+    def ring_wing(self, aspect_ratio, stall_angle_rad) -> RingWingAero:
+        """The ring-wing model with these constants at an aspect ratio and stall angle (rad)
+        that may be CasADi symbols."""
+        return RingWingAero(aspect_ratio=aspect_ratio,
+                            zero_lift_drag_coefficient=self.zero_lift_drag_coefficient,
+                            oswald_efficiency=self.oswald_efficiency,
+                            stall_angle_rad=stall_angle_rad, stall_width_rad=self.stall_width_rad,
+                            post_stall_lift_fraction=self.post_stall_lift_fraction,
+                            post_stall_base_drag_coefficient=self.post_stall_base_drag_coefficient,
+                            normal_drag_coefficient=self.normal_drag_coefficient)
 
-# --- sail -----------------------------------------------------------------------------------
+
+# --- sail, wind and the tilt's leg rates --------------------------------------------------
 
 
 def breakdown_angle_rad(D_m, d_m, h_m, crest_position):
@@ -127,100 +143,9 @@ def breakdown_angle_rad(D_m, d_m, h_m, crest_position):
                                        sailmod.crest_offset_m(D_m, d_m, crest_position))
 
 
-def ring_wing_coefficients(theta_rad, aspect_ratio, stall_angle_rad, k: ModelConstants):
-    """(C_L, C_D) of :class:`~sailopt.physics.aero.RingWingAero` on the planform area, with the
-    aspect ratio and stall angle allowed to be CasADi symbols (the dataclass needs numbers)."""
-    slope = helmbold_lift_slope_per_rad(aspect_ratio)
-    s = (bk.sigmoid(theta_rad - stall_angle_rad, k.stall_width_rad)
-         + bk.sigmoid(-theta_rad - stall_angle_rad, k.stall_width_rad))
-    lift_a = slope * theta_rad
-    drag_a = k.zero_lift_drag_coefficient + lift_a**2 / (math.pi * k.oswald_efficiency
-                                                         * aspect_ratio)
-    peak = k.post_stall_lift_fraction * slope * stall_angle_rad / bk.sin(2.0 * stall_angle_rad)
-    lift_s = peak * bk.sin(2.0 * theta_rad)
-    drag_s = (k.zero_lift_drag_coefficient + k.post_stall_base_drag_coefficient
-              + k.normal_drag_coefficient * bk.sin(theta_rad) ** 2)
-    return (1.0 - s) * lift_a + s * lift_s, (1.0 - s) * drag_a + s * drag_s
-
-
-def mass_properties(n_sails, D_m, d_m, h_m, mast_length_m, k: ModelConstants):
-    """(moving mass kg, mass-centre height L_cm m above the upper centroid, inertia I_S kg·m²
-    about the horizontal axis through the mass centre). Sails (thin shells, own I = m R_c²/2 about
-    a diameter) stacked at the mast top, mast a uniform rod, upper platform a point at 0."""
-    m_sail = k.sail_areal_mass_kg_m2 * sailmod.wetted_area_m2(D_m, d_m, h_m)
-    r_c = sailmod.mean_radius_m(D_m, d_m)
-    m_mast = k.mast_linear_mass_kg_m * mast_length_m
-    m = n_sails * m_sail + m_mast + k.platform_mass_kg
-    l_cm = (n_sails * m_sail * mast_length_m + 0.5 * m_mast * mast_length_m) / m
-    inertia = (n_sails * m_sail * ((mast_length_m - l_cm) ** 2 + 0.5 * r_c**2)
-               + m_mast * (mast_length_m**2 / 12.0 + (0.5 * mast_length_m - l_cm) ** 2)
-               + k.platform_mass_kg * l_cm**2)
-    return m, l_cm, inertia
-
-
-# --- platform with symbolic sides -------------------------------------------------------------
-
-
-def _as_column(v):
-    return ca.reshape(v, 3, 1) if bk.is_symbolic(v) else ca.DM(np.asarray(v, dtype=float))
-
-
-def leg_vectors_m(a_m, b_m, p_m, R, home_yaw_rad=DEFAULT_HOME_YAW_RAD):
-    """(r, d): node offsets R·p_i^U and leg vectors P_i − B_i (3×6, m) of the octahedral platform
-    with upper side a, lower side b (numbers or symbols), same nodes and legs as
-    ``PlatformGeometry.octahedral`` (seed 000 eqs. 12–15)."""
-    up = [leg[1] for leg in DEFAULT_LEGS]
-    lo = [leg[0] for leg in DEFAULT_LEGS]
-    upper = (rot_z(home_yaw_rad) @ _UPPER_UNIT)[:, up]
-    lower = _LOWER_UNIT[:, lo]
-    if bk.is_symbolic(a_m, b_m, p_m, R):
-        Rm = R if bk.is_symbolic(R) else ca.DM(np.asarray(R, dtype=float))
-        r = a_m * ca.mtimes(Rm, ca.DM(upper))
-        return r, r + ca.repmat(_as_column(p_m), 1, 6) - b_m * ca.DM(lower)
-    r = float(a_m) * (np.asarray(R) @ upper)
-    return r, r + np.asarray(p_m, dtype=float)[:, None] - float(b_m) * lower
-
-
-def jacobian_and_lengths(a_m, b_m, p_m, R, home_yaw_rad=DEFAULT_HOME_YAW_RAD):
-    """(J 6×6, L (6) m): rows [u_iᵀ, (r_i × u_i)ᵀ] as ``platform.jacobian`` (seed 000 eq. 18)."""
-    r, d = leg_vectors_m(a_m, b_m, p_m, R, home_yaw_rad)
-    if bk.is_symbolic(r, d):
-        L = ca.sqrt(ca.sum1(d * d)).T
-        u = d / ca.repmat(L.T, 3, 1)
-        return ca.vertcat(u, ca.cross(r, u)).T, L
-    L = np.linalg.norm(d, axis=0)
-    u = d / L[None, :]
-    return np.vstack([u, np.cross(r, u, axis=0)]).T, L
-
-
-def tilt_position_m(height_m, pivot_height_m, R):
-    """Upper-centroid position after a tilt R about the pivot S = (0, 0, H + z_S):
-    p = S − z_S R ẑ (m), as ``platform.tilt_pose``."""
-    R = np.asarray(R, dtype=float)
-    if bk.is_symbolic(height_m, pivot_height_m):
-        return ca.vertcat(0.0, 0.0, height_m + pivot_height_m) - pivot_height_m * ca.DM(R[:, 2])
-    return np.array([0.0, 0.0, height_m + pivot_height_m]) - pivot_height_m * R[:, 2]
-
-
 def tilt_axis(alpha_rad: float) -> np.ndarray:
     """Unit axis e of a downwind tilt in the wind plane of α: −(cos α, sin α, 0)."""
     return -np.array([math.cos(alpha_rad), math.sin(alpha_rad), 0.0])
-
-
-def symmetric_wind_direction_rad(alpha_rad: float) -> float:
-    """The wind direction in [π/6, π/2] that the octahedral platform's symmetry (home yaw π/3:
-    rotations by 2π/3 and mirror lines at π/6 + kπ/3, the dihedral group D3) maps α (rad) to.
-    A tilt of ±φ toward α with the wind from α then gives the same six leg lengths and forces,
-    permuted among the legs, as at the returned direction: a constraint on every leg at α holds
-    if and only if it holds at the representative."""
-    a = math.fmod(float(alpha_rad), 2.0 * math.pi / 3.0)
-    if a < 0.0:
-        a += 2.0 * math.pi / 3.0
-    if a < math.pi / 6.0:
-        a = math.pi / 3.0 - a
-    elif a > math.pi / 2.0:
-        a = math.pi - a
-    return a
 
 
 def tilt_leg_rates(J, pivot_height_m, alpha_rad: float):
@@ -234,24 +159,6 @@ def tilt_leg_rates(J, pivot_height_m, alpha_rad: float):
     return np.asarray(J) @ np.concatenate([pivot_height_m * v, e])
 
 
-def homogenized_condition_proxy(J, characteristic_length_m):
-    """κ_F = ‖J_h‖_F ‖J_h⁻¹‖_F of J_h = [J_v, J_ω/L_c] (-): smooth and ≥ κ₂ = σ_max/σ_min, so
-    κ_F ≤ κ_max guarantees κ₂ ≤ κ_max (Gosselin & Angeles 1991 for J_h)."""
-    if bk.is_symbolic(J, characteristic_length_m):
-        Jh = ca.horzcat(J[:, :3], J[:, 3:] / characteristic_length_m)
-        inv = ca.inv(Jh)
-        return ca.sqrt(ca.sumsqr(Jh) * ca.sumsqr(inv))
-    Jh = np.hstack([J[:, :3], J[:, 3:] / characteristic_length_m])
-    return float(np.linalg.norm(Jh) * np.linalg.norm(np.linalg.inv(Jh)))
-
-
-def leg_forces_N(J, wrench):
-    """Compression-positive leg forces solving Jᵀ f = −w (seed 000 eq. 18), symbolic or numeric."""
-    if bk.is_symbolic(J, wrench):
-        return ca.solve(J.T if bk.is_symbolic(J) else ca.DM(J).T, -wrench)
-    return np.linalg.solve(np.asarray(J).T, -np.asarray(wrench, dtype=float))
-
-
 def wind_at_height_m_s(v_ref_m_s, z_m, k: ModelConstants):
     """Hellman power law v(z) = v_ref (z/z_ref)^a (m/s)."""
     return v_ref_m_s * (z_m / k.shear_reference_height_m) ** k.shear_exponent
@@ -262,7 +169,7 @@ def wind_at_height_m_s(v_ref_m_s, z_m, k: ModelConstants):
 
 def moment_shape(phi_rad, aspect_ratio, stall_angle_rad, k: ModelConstants):
     """C_D cos φ − C_L sin φ (-) at incidence φ: the tilt moment per r_a q A."""
-    c_lift, c_drag = ring_wing_coefficients(phi_rad, aspect_ratio, stall_angle_rad, k)
+    c_lift, c_drag = k.ring_wing(aspect_ratio, stall_angle_rad).coefficients(phi_rad)
     return c_drag * bk.cos(phi_rad) - c_lift * bk.sin(phi_rad)
 
 
@@ -314,7 +221,7 @@ def cycle(v_sail_m_s, beta_rad, windage, rho_kg_m3, area_m2, arm_m, omega_rad_s,
     w_fric = friction_per_rad_N_m * beta_rad
     w_pto = c_phi_Nms_rad * beta_rad**2 * omega_rad_s * math.pi
     p_raw = k.generator_efficiency * 0.5 * c_phi_Nms_rad * beta_rad**2 * omega_rad_s**2
-    cd_max = ring_wing_coefficients(beta_rad, aspect_ratio, stall_angle_rad, k)[1]
+    cd_max = k.ring_wing(aspect_ratio, stall_angle_rad).coefficients(beta_rad)[1]
     bound = drag_device_power_coefficient_max(cd_max) * 0.5 * rho_kg_m3 * area_m2 * v_sail_m_s**3
     power = bk.smooth_min(p_raw, bound, 1e-3 * bound)
     return CycleResult(w_open, w_vent, w_fric, w_pto, 0.25 * m_sum, vbar, p_raw, power, bound,
@@ -333,8 +240,7 @@ def trimmed_windage(result: CycleResult, windage, vented_windage) -> float:
 
 # --- the station at rest: 6×6 stiffness and its lowest tilt mode ------------------------------
 
-def rest_stiffness_matrix(a_m, b_m, height_m, k_N_m, mass_kg, mass_centre_m,
-                          home_yaw_rad=DEFAULT_HOME_YAW_RAD):
+def rest_stiffness_matrix(geometry: PlatformGeometry, k_N_m, mass_kg, mass_centre_m):
     """K (6×6; N/m, N/rad, N·m/rad) of the station at rest in still air about its home pose, for
     twists (upper-centroid translation m, rotation vector rad): the legs' k JᵀJ, the geometric
     stiffness of the leg forces f that carry the weight (Griffis & Duffy 1993, as
@@ -343,17 +249,20 @@ def rest_stiffness_matrix(a_m, b_m, height_m, k_N_m, mass_kg, mass_centre_m,
     −m g L_cm on the two tilts. The home legs of the octahedral platform are congruent, so each
     carries f = m g L₀/(6H) (compression; the constant-force supports of the design models, or
     springs pre-compressed by f/k: the same K). K positive definite ⇔ the rest pose is stable
-    (Lagrange–Dirichlet). Floats or CasADi symbols; the 12-state model's linearization is the
-    test oracle."""
-    if abs(float(home_yaw_rad) - DEFAULT_HOME_YAW_RAD) > 1e-12:
+    (Lagrange–Dirichlet). ``geometry`` an octahedral platform at home yaw π/3 (sides and height
+    numbers or CasADi symbols), spring stiffness k (N/m), moving mass (kg), mass-centre height
+    above the upper centroid (m); floats or CasADi symbols; the 12-state model's linearization
+    is the test oracle."""
+    home_yaw_rad = geometry.home_yaw_rad
+    if home_yaw_rad is None or abs(float(home_yaw_rad) - DEFAULT_HOME_YAW_RAD) > 1e-12:
         raise ValueError(f"home_yaw_rad must be π/3, the octahedral platform with three mirror "
                          f"planes and congruent legs, got {home_yaw_rad!r}")
-    sym = bk.is_symbolic(a_m, b_m, height_m, k_N_m, mass_kg, mass_centre_m)
+    H = geometry.height_m
+    sym = bk.is_symbolic(H, geometry.upper_side_m, geometry.lower_side_m, k_N_m, mass_kg,
+                         mass_centre_m)
     cast = (lambda v: v) if sym else float
-    a, b, H, kk, m, l_cm = (cast(v) for v in (a_m, b_m, height_m, k_N_m, mass_kg,
-                                               mass_centre_m))
-    home = ca.vertcat(0.0, 0.0, H) if bk.is_symbolic(H) else [0.0, 0.0, float(H)]
-    r, d = leg_vectors_m(a, b, home, np.eye(3), home_yaw_rad)
+    kk, m, l_cm = (cast(v) for v in (k_N_m, mass_kg, mass_centre_m))
+    r, d = node_offsets_and_leg_vectors(geometry, geometry.home_position_m, np.eye(3))
     r, d = (v if bk.is_symbolic(v) else ca.DM(np.asarray(v, dtype=float)) for v in (r, d))
     L = ca.sqrt(ca.sum1(d * d))
     f = m * GRAVITY_M_S2 * L[0] / (6.0 * H)
@@ -405,3 +314,64 @@ def lowest_tilt_mode(K, mass_kg, mass_centre_m, inertia_kg_m2) -> TiltMode:
     z_p = (k12 - lam * m12) / (k11 - lam * m11)
     inertia = inertia_kg_m2 + mass_kg * (mass_centre_m - z_p) ** 2
     return TiltMode(lam, z_p, inertia, lam * inertia, k11)
+
+
+# --- planar tilt dynamics (the periodic model) ----------------------------------------------
+
+TILT_PARAMETERS = ("inertia_kg_m2", "tilt_stiffness_Nm_rad", "tilt_damping_Nms_rad",
+                   "tilt_friction_Nm", "arm_m", "area_m2", "aspect_ratio", "stall_angle_rad",
+                   "air_density_kg_m3", "wind_at_sail_m_s", "neutral_tilt_rad",
+                   "generator_efficiency")
+"""Entries of the tilt model's parameter vector (SI units as named)."""
+TILT_STATE_NAMES = ("tilt_rad", "tilt_rate_rad_s")
+TILT_STATE_SCALE = (0.1, 0.3)
+FRICTION_RATE_RAD_S = 0.01
+"""ω_ε (rad/s) of the smoothed Coulomb friction tanh(φ̇/ω_ε)."""
+
+
+def _apparent_wind(phi_rad, rate_rad_s, q):
+    arm, v = q[4], q[9]
+    s, c = bk.sin(phi_rad), bk.cos(phi_rad)
+    wx = v - arm * rate_rad_s * c
+    wz = arm * rate_rad_s * s
+    w_n = wx * s + wz * c
+    tx, tz = wx - w_n * s, wz - w_n * c
+    w_t = bk.sqrt(tx * tx + tz * tz + _SPEED_EPS_M_S**2)
+    return s, c, wx, wz, w_n, w_t
+
+
+def incidence_rad(phi_rad, rate_rad_s, q):
+    """Incidence θ = atan2(w·n, |w_t|) (rad) of the apparent wind on the torus at (φ, φ̇)."""
+    _, _, _, _, w_n, w_t = _apparent_wind(phi_rad, rate_rad_s, q)
+    return bk.arctan2(w_n, w_t)
+
+
+def aero_moment_Nm(phi_rad, rate_rad_s, windage, q, k: ModelConstants):
+    """M_a (N·m, tilt sense) of the planar apparent-wind model (module docstring); ``q`` the
+    parameter vector of :data:`TILT_PARAMETERS` (any indexable, floats or CasADi)."""
+    arm, area, ar, stall, rho = (q[i] for i in range(4, 9))
+    s, c, wx, wz, w_n, w_t = _apparent_wind(phi_rad, rate_rad_s, q)
+    eps2 = _SPEED_EPS_M_S**2
+    w2 = wx * wx + wz * wz
+    incidence = bk.arctan2(w_n, w_t)
+    c_lift, c_drag = k.ring_wing(ar, stall).coefficients(incidence)
+    scale = 0.5 * rho * area * windage * bk.sqrt(w2 + eps2)
+    fx = scale * (c_drag * wx + c_lift / w_t * (w2 * s - w_n * wx))
+    fz = scale * (c_drag * wz + c_lift / w_t * (w2 * c - w_n * wz))
+    return arm * (c * fx - s * fz)
+
+
+def tilt_rhs(x, windage, q, k: ModelConstants):
+    """[φ̇, φ̈] (rad/s, rad/s²) of the tilt model at x = [φ, φ̇]."""
+    phi, rate = x[0], x[1]
+    inertia, stiff, damp, fric = q[0], q[1], q[2], q[3]
+    moment = (aero_moment_Nm(phi, rate, windage, q, k) - stiff * (phi - q[10]) - damp * rate
+              - fric * bk.tanh(rate / FRICTION_RATE_RAD_S))
+    if bk.is_symbolic(x, windage, q):
+        return ca.vertcat(rate, moment / inertia)
+    return np.array([float(rate), float(moment / inertia)])
+
+
+def electrical_power_W(x, q):
+    """η_gen c_φ φ̇² (W)."""
+    return q[11] * q[2] * x[1] ** 2

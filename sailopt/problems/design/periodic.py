@@ -1,10 +1,11 @@
 """The ``periodic`` power model of the design NLP: per wind bin, the working body's periodic orbit
-by direct collocation (free period, :func:`sailopt.problems.periodic.collocation_residuals`),
-with the design variables inside the dynamics.
+by direct collocation (free period,
+:func:`sailopt.problems.collocation.periodic.collocation_residuals`), with the design variables
+inside the dynamics.
 
 **Model: the consistent model reduced to its tilt mode.** The body swings in the wind plane about
-the pivot P of its lowest tilt mode at rest (:func:`design_model.lowest_tilt_mode`: the 6-DOF
-stiffness with the loaded legs' geometric terms and gravity, the rigid body's mass matrix; P is
+the pivot P of its lowest tilt mode at rest (:func:`sailopt.physics.tilt.lowest_tilt_mode`: the
+6-DOF stiffness with the loaded legs' geometric terms and gravity, the rigid body's mass matrix; P is
 z_p above the upper centroid), tilt φ (rad, > 0 downwind), state x = [φ, φ̇]:
 
     I_P φ̈ = M_a(φ, φ̇, u) − K_φ (φ − φ_n) − c_φ φ̇ − F_φ tanh(φ̇/ω_ε)
@@ -14,9 +15,9 @@ z_p above the upper centroid), tilt φ (rad, > 0 downwind), state x = [φ, φ̇]
   w = (v − r_a φ̇ cos φ, r_a φ̇ sin φ) (downwind, up), torus axis n = (sin φ, cos φ), incidence
   θ = atan2(w·n, |w_t|), F = ½ρ A u |w| (C_D w + (C_L/|w_t|)(|w|² n − (w·n) w)),
   M_a = r_a (cos φ F_x − sin φ F_z); C_L, C_D the ring-wing coefficients of
-  :func:`design_model.ring_wing_coefficients` on the planform area A with the profile's β_M as
-  stall angle; u ∈ [u_min, 1] the windage, a control per collocation interval.
-* Legs (linearised about home, :mod:`design_model`): leg i stretches g_i (φ − φ_n) with
+  :meth:`~sailopt.physics.tilt.ModelConstants.ring_wing` on the planform area A with the
+  profile's β_M as stall angle; u ∈ [u_min, 1] the windage, a control per collocation interval.
+* Legs (linearised about home, :mod:`sailopt.physics.tilt`): leg i stretches g_i (φ − φ_n) with
   g = ∂L/∂φ about P; K_φ = λ I_P (λ the mode's eigenvalue: legs, geometric stiffness and
   gravity's −m g (L_cm − z_p)), c_φ = c Σ g_i², F_φ = F_c Σ|g_i| (friction of each leg, smoothed over
   ω_ε = 0.01 rad/s). By the platform's three-fold symmetry Σ g_i² is the same for every wind
@@ -26,7 +27,7 @@ z_p above the upper centroid), tilt φ (rad, > 0 downwind), state x = [φ, φ̇]
   pair is decoupled from the other directions by the platform's mirror planes; tested against
   the 12-state model); the second, stiffer wind-plane mode is truncated. As in the quasi-static
   model, the springs take the tilt only; the weight and the mean thrust
-  are carried by a constant-force support per leg (ASSUMPTION, see :mod:`design_model`).
+  are carried by a constant-force support per leg (ASSUMPTION, see :mod:`sailopt.physics.tilt`).
 * The wind is taken at the fixed height H + L_m (the tilt's height change is second order) and
   the sail is open (the bins lie below the fold speed; the 3-D model's fold schedule is not
   applied).
@@ -55,72 +56,25 @@ import math
 import casadi as ca
 import numpy as np
 
-from sailopt import backend as bk
 from sailopt.physics.limits import drag_device_power_coefficient_max
+from sailopt.physics.station import Design, TiltTerms
+from sailopt.physics.tilt import (
+    TILT_PARAMETERS,
+    TILT_STATE_NAMES,
+    TILT_STATE_SCALE,
+    ModelConstants,
+    aero_moment_Nm,
+    electrical_power_W,
+    tilt_rhs,
+)
 
-from . import design_model as dm
-from .periodic import CycleDynamics, collocation_residuals
-
-TILT_PARAMETERS = ("inertia_kg_m2", "tilt_stiffness_Nm_rad", "tilt_damping_Nms_rad",
-                   "tilt_friction_Nm", "arm_m", "area_m2", "aspect_ratio", "stall_angle_rad",
-                   "air_density_kg_m3", "wind_at_sail_m_s", "neutral_tilt_rad",
-                   "generator_efficiency")
-"""Entries of the tilt model's parameter vector (SI units as named)."""
-TILT_STATE_NAMES = ("tilt_rad", "tilt_rate_rad_s")
-TILT_STATE_SCALE = (0.1, 0.3)
-FRICTION_RATE_RAD_S = 0.01
-"""ω_ε (rad/s) of the smoothed Coulomb friction tanh(φ̇/ω_ε)."""
-
-
-def _apparent_wind(phi_rad, rate_rad_s, q):
-    arm, v = q[4], q[9]
-    s, c = bk.sin(phi_rad), bk.cos(phi_rad)
-    wx = v - arm * rate_rad_s * c
-    wz = arm * rate_rad_s * s
-    w_n = wx * s + wz * c
-    tx, tz = wx - w_n * s, wz - w_n * c
-    w_t = bk.sqrt(tx * tx + tz * tz + dm._SPEED_EPS_M_S**2)
-    return s, c, wx, wz, w_n, w_t
+from ..collocation.periodic import CycleDynamics, collocation_residuals
+from .layout import VariableLayout, bin_parts, identity_nodes
+from .rows import Rows
+from .spec import DesignSpec, Site
 
 
-def incidence_rad(phi_rad, rate_rad_s, q):
-    """Incidence θ = atan2(w·n, |w_t|) (rad) of the apparent wind on the torus at (φ, φ̇)."""
-    _, _, _, _, w_n, w_t = _apparent_wind(phi_rad, rate_rad_s, q)
-    return bk.arctan2(w_n, w_t)
-
-
-def aero_moment_Nm(phi_rad, rate_rad_s, windage, q, k: dm.ModelConstants):
-    """M_a (N·m, tilt sense) of the planar apparent-wind model (module docstring); ``q`` the
-    parameter vector of :data:`TILT_PARAMETERS` (any indexable, floats or CasADi)."""
-    arm, area, ar, stall, rho = (q[i] for i in range(4, 9))
-    s, c, wx, wz, w_n, w_t = _apparent_wind(phi_rad, rate_rad_s, q)
-    eps2 = dm._SPEED_EPS_M_S**2
-    w2 = wx * wx + wz * wz
-    incidence = bk.arctan2(w_n, w_t)
-    c_lift, c_drag = dm.ring_wing_coefficients(incidence, ar, stall, k)
-    scale = 0.5 * rho * area * windage * bk.sqrt(w2 + eps2)
-    fx = scale * (c_drag * wx + c_lift / w_t * (w2 * s - w_n * wx))
-    fz = scale * (c_drag * wz + c_lift / w_t * (w2 * c - w_n * wz))
-    return arm * (c * fx - s * fz)
-
-
-def tilt_rhs(x, windage, q, k: dm.ModelConstants):
-    """[φ̇, φ̈] (rad/s, rad/s²) of the tilt model at x = [φ, φ̇]."""
-    phi, rate = x[0], x[1]
-    inertia, stiff, damp, fric = q[0], q[1], q[2], q[3]
-    moment = (aero_moment_Nm(phi, rate, windage, q, k) - stiff * (phi - q[10]) - damp * rate
-              - fric * bk.tanh(rate / FRICTION_RATE_RAD_S))
-    if bk.is_symbolic(x, windage, q):
-        return ca.vertcat(rate, moment / inertia)
-    return np.array([float(rate), float(moment / inertia)])
-
-
-def electrical_power_W(x, q):
-    """η_gen c_φ φ̇² (W)."""
-    return q[11] * q[2] * x[1] ** 2
-
-
-def tilt_cycle_dynamics(k: dm.ModelConstants) -> CycleDynamics:
+def tilt_cycle_dynamics(k: ModelConstants) -> CycleDynamics:
     """The tilt model as a :class:`CycleDynamics` (p = :data:`TILT_PARAMETERS`, one control:
     the windage in [u_min, 1], u_min the vented windage), phase φ̇(0) = 0."""
     windage_bounds = (k.vented_windage, 1.0)
@@ -133,56 +87,6 @@ def tilt_cycle_dynamics(k: dm.ModelConstants) -> CycleDynamics:
         state_names=TILT_STATE_NAMES, state_scale=TILT_STATE_SCALE)
 
 
-def tilt_parameters(terms: dict, wind_at_sail_m_s, neutral_tilt_rad, rho, k: dm.ModelConstants):
-    """The parameter vector (list) of one bin from the station terms of the design NLP
-    (``terms``: inertia, K_phi, c_phi, friction moment, arm, area, aspect ratio, β_M)."""
-    return [terms["inertia"], terms["K_phi"], terms["c_phi"], terms["friction_moment"],
-            terms["arm"], terms["area"], terms["aspect_ratio"], terms["beta_m"], rho,
-            wind_at_sail_m_s, neutral_tilt_rad, k.generator_efficiency]
-
-
-# --- layout of the NLP variables of one bin -------------------------------------------------
-
-
-def bin_layout(n_intervals: int, degree: int) -> list[tuple[str, str, float]]:
-    """(name, unit, scale) of one bin's variables: period, preload, node states (node-major:
-    φ then φ̇ of node 0, ...), windage per interval, then the scaled variational matrix Ψ at
-    every node (node-major, column-major Ψ₀₀, Ψ₁₀, Ψ₀₁, Ψ₁₁; :func:`variational_rhs`)."""
-    rows = [("period_s", "s", 1.0), ("preload_m", "m", 0.05)]
-    n_nodes = n_intervals * (degree + 1)
-    for i in range(n_nodes):
-        rows += [(f"n{i}_{name}", unit, sc) for name, unit, sc in
-                 zip(TILT_STATE_NAMES, ("rad", "rad/s"), TILT_STATE_SCALE, strict=True)]
-    rows += [(f"k{i}_windage_schedule", "-", 1.0) for i in range(n_intervals)]
-    rows += [(f"n{i}_monodromy_{rc}", "-", 1.0) for i in range(n_nodes)
-             for rc in ("00", "10", "01", "11")]
-    return rows
-
-
-
-def _ends(n_intervals: int, degree: int):
-    n = n_intervals * (degree + 1)
-    z_end = 2 + 2 * n
-    u_end = z_end + n_intervals
-    return n, z_end, u_end
-
-
-def bin_parts(w, n_intervals: int, degree: int):
-    """(T, s, Z 2×n_nodes, U 1×N, Ψ 4×n_nodes) of one bin's variables (numpy or CasADi)."""
-    n, z_end, u_end = _ends(n_intervals, degree)
-    if bk.is_symbolic(w):
-        return (w[0], w[1], ca.reshape(w[2:z_end], 2, n),
-                ca.reshape(w[z_end:u_end], 1, n_intervals), ca.reshape(w[u_end:], 4, n))
-    w = np.asarray(w, dtype=float)
-    return (float(w[0]), float(w[1]), w[2:z_end].reshape(n, 2).T, w[z_end:u_end][None, :],
-            w[u_end:].reshape(n, 4).T)
-
-
-def set_monodromy(block: np.ndarray, psi: np.ndarray, n_intervals: int, degree: int) -> None:
-    """Write Ψ (4 × n_nodes) into a numeric bin block (in place)."""
-    block[_ends(n_intervals, degree)[2]:] = np.asarray(psi).T.ravel()
-
-
 _SCALE = np.asarray(TILT_STATE_SCALE)
 
 
@@ -192,7 +96,7 @@ def scaled_jacobian(f, x):
     return ca.jacobian(f, x) * ca.DM(np.outer(1.0 / _SCALE, _SCALE))
 
 
-def variational_rhs(xa, windage, q, k: dm.ModelConstants):
+def variational_rhs(xa, windage, q, k: ModelConstants):
     """[ẋ; vec(Ψ̇)] of the tilt model with its variational equation in scaled coordinates:
     Ψ̇ = S⁻¹ A S Ψ, A = ∂f/∂x, S = diag(:data:`TILT_STATE_SCALE`), Ψ(0) = I; Ψ(T) = S⁻¹ Φ(T) S
     has the Floquet multipliers of the monodromy Φ(T). ``xa`` = [φ, φ̇, vec(Ψ)] (symbolic)."""
@@ -201,7 +105,7 @@ def variational_rhs(xa, windage, q, k: dm.ModelConstants):
     return ca.vertcat(f, ca.vec(ca.mtimes(scaled_jacobian(f, x), ca.reshape(xa[2:], 2, 2))))
 
 
-def variational_functions(k: dm.ModelConstants) -> dict[str, ca.Function]:
+def variational_functions(k: ModelConstants) -> dict[str, ca.Function]:
     """The augmented system's rhs and power as :func:`collocation_residuals` wants them."""
     xa, u = ca.SX.sym("xa", 6), ca.SX.sym("u", 1)
     q, d, t = ca.SX.sym("q", len(TILT_PARAMETERS)), ca.SX.sym("d", 0), ca.SX.sym("t")
@@ -219,7 +123,7 @@ def jury_rows(Psi_T, radius: float):
 
 
 def monodromy_nodes(Z, U, T: float, q, n_intervals: int, degree: int,
-                    k: dm.ModelConstants) -> np.ndarray:
+                    k: ModelConstants) -> np.ndarray:
     """Ψ at every node (4 × n_nodes, column-major vec) of the collocated variational equation
     along the numeric orbit (Z, U): per interval the K collocation equations are linear in Ψ,
     solved exactly, so a start carries a consistent Ψ and the NLP's Ψ(T) can be re-derived."""
@@ -258,25 +162,28 @@ def node_times_s(period_s, n_intervals: int, degree: int, scheme: str = "radau")
     return period_s * (k + np.tile(tau, n_intervals)) / n_intervals
 
 
-def periodic_bins(spec, terms: dict, xb: list, rho, rows, k: dm.ModelConstants):
-    """Rows and outputs of every bin's periodic orbit. ``xb[j]`` the bin's variables (layout of
-    :func:`bin_layout`); ``terms`` the station terms (also G, g_norm, kk, c, F_qs, F_des, the
-    wind at the sail per bin). Returns (power list, outputs dict of per-bin lists)."""
+def periodic_bins(spec: DesignSpec, layout: VariableLayout, x, design: Design,
+                  terms: TiltTerms, wind_at_sail_m_s: list, site: Site, rows: Rows):
+    """Rows and outputs of every bin's periodic orbit (each bin's block of ``x``: the layout of
+    :func:`~.layout.periodic_bin_variables`). Returns (power list, outputs dict of per-bin
+    lists)."""
+    k = spec.constants
     N, K = spec.n_intervals, spec.degree
     fn = variational_functions(k)
     tau = np.asarray(ca.collocation_points(K, "radau"))
-    G, kk, c = terms["G"], terms["kk"], terms["c"]
-    headroom = terms["F_des"] - terms["F_qs"]
-    cd_limit = dm.ring_wing_coefficients(spec.tilt_limit_rad, terms["aspect_ratio"],
-                                         terms["beta_m"], k)[1]
+    G, kk, c = design.leg_rate_max_m_rad, design.stiffness_N_m, design.damping_N_s_m
+    rho = site.air_density_kg_m3
+    headroom = design.leg_force_design_N - design.leg_force_static_N
+    cd_limit = k.ring_wing(terms.aspect_ratio, terms.stall_angle_rad).coefficients(
+        spec.tilt_limit_rad)[1]
     powers, outs = [], {key: [] for key in ("power_W", "drag_bound_W", "drag_coefficient_max",
                                             "orbit_period_s", "neutral_tilt_rad",
                                             "floquet_radius")}
     for j, v in enumerate(spec.bin_speeds_m_s):
-        T, s, Z, U, Psi = bin_parts(xb[j], N, K)
-        v_sail = terms["wind_at_sail"][j]
-        neutral = -s / terms["g_norm"]
-        q = ca.vertcat(*tilt_parameters(terms, v_sail, neutral, rho, k))
+        T, s, Z, U, Psi = bin_parts(layout.bin_block(x, j), N, K)
+        v_sail = wind_at_sail_m_s[j]
+        neutral = -s / terms.leg_rate_norm_m_rad
+        q = ca.vertcat(*terms.parameters(v_sail, neutral, rho, k.generator_efficiency))
         colloc, continuity, mean_power = collocation_residuals(
             fn, T, ca.vertcat(Z, Psi), U, q, type(Z)(0, 1), tau, (*TILT_STATE_SCALE, 1, 1, 1, 1))
         tag = f"bin {v:g} m/s"
@@ -300,7 +207,7 @@ def periodic_bins(spec, terms: dict, xb: list, rho, rows, k: dm.ModelConstants):
         # node values tightened by the margin: the orbit peaks between the nodes
         widen = 1.0 / (1.0 - spec.node_margin)
         rows.add(f"{tag}: tilt within breakdown angle",
-                 widen * ca.vertcat(phi, -phi) - terms["beta_m"], -ca.inf, 0.0, "rad", 0.01,
+                 widen * ca.vertcat(phi, -phi) - terms.stall_angle_rad, -ca.inf, 0.0, "rad", 0.01,
                  per_node=2)
         rows.add(f"{tag}: spring deflection within stroke",
                  widen * ca.vertcat(G * rel, -G * rel), -ca.inf, "spring_stroke_m", "m", 0.1,
@@ -310,9 +217,9 @@ def periodic_bins(spec, terms: dict, xb: list, rho, rows, k: dm.ModelConstants):
                  per_node=2)
         step = U[0, [(i + 1) % N for i in range(N)]] - U  # periodic: U_N = U_0
         rows.add(f"{tag}: windage change within actuator rate",
-                 ca.vertcat(step.T, -step.T) - terms["windage_rate"] * T / N, -ca.inf, 0.0,
+                 ca.vertcat(step.T, -step.T) - site.windage_rate_max_per_s * T / N, -ca.inf, 0.0,
                  "-", 0.1, per_node=2, node_word="interval")
-        bound = drag_device_power_coefficient_max(cd_limit) * 0.5 * rho * terms["area"] \
+        bound = drag_device_power_coefficient_max(cd_limit) * 0.5 * rho * terms.area_m2 \
             * v_sail**3
         rows.add(f"{tag}: cycle power within drag-device bound", mean_power - bound, -ca.inf,
                  0.0, "W", 10.0)
@@ -345,18 +252,19 @@ def bin_block_from_cycle(period_s: float, amplitude_rad: float, windage: float,
     mid = period_s * (np.arange(n_intervals) + 0.5) / n_intervals
     top = float(np.clip(windage, u_lo, u_hi))
     U = u_lo + (top - u_lo) * 0.5 * (1.0 + np.sin(om * mid))
-    return np.concatenate([[period_s, preload_m], Z.ravel(), U, _identity_nodes(t.size)])
+    return np.concatenate([[period_s, preload_m], Z.ravel(), U, identity_nodes(t.size)])
 
 
-def initial_bin_block(terms_num: dict, v_sail: float, tilt_cap_rad: float, T_bounds,
-                      windage_bounds, n_intervals: int, degree: int, k: dm.ModelConstants):
-    """A start for one bin from the design start's numeric terms: T = 2π√(I/K_φ) (clipped to
-    the bounds), φ = −A cos(2πt/T) with A = ½ of the admissible tilt, the neutral tilt
+def initial_bin_block(terms: TiltTerms, air_density_kg_m3: float, v_sail: float,
+                      tilt_cap_rad: float, T_bounds, windage_bounds, n_intervals: int,
+                      degree: int, k: ModelConstants):
+    """A start for one bin from the design start's numeric tilt terms: T = 2π√(I/K_φ) (clipped
+    to the bounds), φ = −A cos(2πt/T) with A = ½ of the admissible tilt, the neutral tilt
     centring the mean moment at half windage, windage open on the forward stroke (φ̇ > 0)."""
-    inertia, stiff = float(terms_num["inertia"]), float(terms_num["K_phi"])
+    inertia, stiff = float(terms.inertia_kg_m2), float(terms.stiffness_Nm_rad)
     T = float(np.clip(2.0 * math.pi * math.sqrt(inertia / stiff), *T_bounds))
     u_lo, u_hi = (float(b) for b in windage_bounds)
-    q0 = tilt_parameters(terms_num, v_sail, 0.0, terms_num["rho"], k)
+    q0 = terms.parameters(v_sail, 0.0, air_density_kg_m3, k.generator_efficiency)
     mean = float(aero_moment_Nm(0.0, 0.0, 0.5 * (u_lo + u_hi), q0, k))
     neutral = -mean / stiff
     amp = 0.5 * tilt_cap_rad
@@ -365,10 +273,5 @@ def initial_bin_block(terms_num: dict, v_sail: float, tilt_cap_rad: float, T_bou
     Z = np.column_stack([-amp * np.cos(om * t), amp * om * np.sin(om * t)])
     mid = T * (np.arange(n_intervals) + 0.5) / n_intervals
     U = np.where(np.sin(om * mid) > 0, u_hi, u_lo)
-    s = -neutral * float(terms_num["g_norm"])
-    return np.concatenate([[T, s], Z.ravel(), U, _identity_nodes(t.size)])
-
-
-def _identity_nodes(n_nodes: int) -> np.ndarray:
-    """Ψ = I at every node: a placeholder that :func:`monodromy_nodes` replaces."""
-    return np.tile([1.0, 0.0, 0.0, 1.0], n_nodes)
+    s = -neutral * float(terms.leg_rate_norm_m_rad)
+    return np.concatenate([[T, s], Z.ravel(), U, identity_nodes(t.size)])

@@ -1,4 +1,4 @@
-"""Stability and closure certificates of a periodic cycle (:mod:`sailopt.problems.periodic`).
+"""Stability and closure certificates of a periodic cycle (:mod:`sailopt.problems.collocation.periodic`).
 
 Floquet theory (e.g. Guckenheimer & Holmes 1983, §1.5): along a T-periodic solution x*(t) of
 ẋ = f(x, t) the variational equation Φ̇ = ∂f/∂x(x*(t), t) Φ, Φ(0) = I gives the monodromy
@@ -20,7 +20,7 @@ import math
 import casadi as ca
 import numpy as np
 
-from sailopt.problems.periodic import CycleDynamics, OrbitResult
+from sailopt.problems.collocation.periodic import CycleDynamics, OrbitResult
 
 
 def _dynamics(problem) -> CycleDynamics:

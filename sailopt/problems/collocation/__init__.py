@@ -1,0 +1,2 @@
+"""Direct collocation of periodic optimal-control problems with free period (``periodic``) and
+the Floquet stability of a cycle (``floquet``)."""

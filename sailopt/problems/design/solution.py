@@ -1,0 +1,151 @@
+"""One solve of the design NLP (:class:`DesignSolution`) and what is done with it afterwards:
+the objective, the flat directions settled (:func:`trim_windage`, :func:`tighten_leg_rate_bound`:
+each returns a new solution), the convergence check."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields, replace
+
+import numpy as np
+
+from sailopt.errors import NotConvergedError
+from sailopt.physics import tilt
+from sailopt.physics.station import Design, ModelConstants
+
+from .. import portable
+from .quasi_static import cycle_result
+from .spec import DESIGN_NAMES, DesignSpec
+
+
+@dataclass
+class DesignSolution:
+    """One solve. ``status``: "optimal", "infeasible" or "not_converged"; ``x`` the physical
+    variables named by ``x_names``; ``rows`` (name, value, lower, upper, unit) of every
+    constraint at ``x``; ``outputs`` the model's outputs there (SI, named by unit)."""
+
+    status: str
+    return_status: str
+    iterations: int
+    wall_time_s: float
+    objective_value: float
+    x: np.ndarray
+    x_names: list[str]
+    lam_x: np.ndarray
+    lam_g: np.ndarray
+    x_scaled: np.ndarray
+    rows: list[tuple[str, float, float, float, str]]
+    outputs: dict[str, np.ndarray]
+    sensitivities: list[dict] = field(default_factory=list)
+    stages: list[dict] = field(default_factory=list)
+    n_sails: int = 1
+    history: dict = field(default_factory=dict)  # IPOPT per-iteration obj, inf_pr, inf_du
+    quasi_static: DesignSolution | None = None  # periodic model: the homotopy's first stage
+    starts: list[dict] = field(default_factory=list)  # multi-start: every start's end
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "optimal"
+
+    def value(self, name: str) -> float:
+        """The variable ``name`` (its unit: the name's suffix)."""
+        return float(self.x[self.x_names.index(name)])
+
+    def bin_values(self, name: str) -> np.ndarray:
+        """Every wind bin's variable ``name`` (e.g. "amplitude_rad"), bin order."""
+        out, j = [], 0
+        while f"bin{j}_{name}" in self.x_names:
+            out.append(self.value(f"bin{j}_{name}"))
+            j += 1
+        return np.array(out)
+
+    def design(self, constants: ModelConstants | None = None) -> Design:
+        """The solution's design as a :class:`~sailopt.physics.station.Design`."""
+        return Design(*(self.value(n) for n in DESIGN_NAMES), n_sails=self.n_sails,
+                      constants=constants or ModelConstants())
+
+    def with_changes(self, **changes) -> DesignSolution:
+        """A copy with some fields replaced."""
+        return replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        """JSON-safe and exact (:mod:`portable`): a start solved on a Dask worker or stored as
+        a point file comes back as the same solution (:meth:`from_dict`)."""
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        out["quasi_static"] = None if self.quasi_static is None else self.quasi_static.to_dict()
+        return portable.encode(out)
+
+    @classmethod
+    def from_dict(cls, data: dict) -> DesignSolution:
+        d = portable.decode(data)
+        d["rows"] = [tuple(r) for r in d["rows"]]
+        qs = d.pop("quasi_static")
+        return cls(**d, quasi_static=None if qs is None else cls.from_dict(qs))
+
+    def violations(self, tol: float = 1e-6) -> list[tuple[str, float]]:
+        """(name, violation in the row's unit), largest relative first."""
+        out = []
+        for name, v, lo, hi, _unit in self.rows:
+            scale = max(1.0, abs(lo) if math.isfinite(lo) else 0.0,
+                        abs(hi) if math.isfinite(hi) else 0.0)
+            excess = max(lo - v, v - hi, 0.0)
+            if excess > tol * scale:
+                out.append((name, excess, excess / scale))
+        return [(n, e) for n, e, _ in sorted(out, key=lambda t: -t[2])]
+
+
+def objective_of(spec: DesignSpec, x_phys, outputs: dict) -> float:
+    """The study's objective at physical x with the model's outputs there: AEP (J), cost proxy
+    (cost units) or the design leg force (N)."""
+    if spec.objective == "aep":
+        return float(outputs["aep_J"])
+    if spec.objective == "cost":
+        return float(outputs["cost"])
+    return float(x_phys[DESIGN_NAMES.index("leg_force_design_N")])
+
+
+def _re_evaluated(nlp, sol: DesignSolution, x: np.ndarray, site) -> DesignSolution:
+    g, outputs = nlp.evaluate(x, site)
+    rows = [(n, float(v), a, b, un) for (n, _, a, b, un), v in zip(sol.rows, g, strict=True)]
+    return replace(sol, x=x, outputs=outputs, rows=rows)
+
+
+def tighten_leg_rate_bound(nlp, sol: DesignSolution, site) -> DesignSolution:
+    """The solution with G (m/rad) set to the largest tilt leg rate over every wind direction,
+    the value its rows allow at the least. G enters the objective only through the cost (leg
+    stroke 2Gβ) and every other row only as G × |·| ≤ limit, so at an optimum where G is above
+    that rate the AEP and peak-force objectives are flat in G, its rows have zero multipliers,
+    and lowering G keeps the point feasible and optimal: the reported G and cost no longer
+    depend on where IPOPT stopped along that flat direction. ``nlp`` the solution's
+    :class:`~.nlp.DesignNLP`."""
+    rates = [v for name, v, *_ in sol.rows if name.startswith("tilt leg rate within G")]
+    G = sol.value("leg_rate_max_m_rad")
+    tight = math.sqrt(max(G**2 + max(rates), 0.0))
+    if tight >= G:
+        return sol
+    x = nlp.layout.with_values(sol.x, {"leg_rate_max_m_rad": tight})
+    out = _re_evaluated(nlp, sol, x, site)
+    return replace(out, objective_value=objective_of(nlp.spec, out.x, out.outputs))
+
+
+def trim_windage(nlp, sol: DesignSolution, site) -> DesignSolution:
+    """The solution with each u_j replaced by the windage that closes its energy balance
+    exactly (the objective does not depend on u_j once the balance holds as an inequality) and
+    the preload re-centred (quasi-static model)."""
+    k = nlp.spec.constants
+    layout = nlp.layout
+    windage = [tilt.trimmed_windage(cycle_result(sol.outputs, j),
+                                    layout.bin_value(sol.x, j, "windage"), k.vented_windage)
+               for j in range(nlp.spec.n_bins)]
+    x = layout.with_bin_values(sol.x, "windage", windage)
+    _, outs = nlp.evaluate(x, site)
+    x = layout.with_bin_values(x, "preload_m", outs["preload_target_m"])
+    return _re_evaluated(nlp, sol, x, site)
+
+
+def require_converged(sol: DesignSolution) -> DesignSolution:
+    """``sol`` if it is optimal; otherwise :class:`NotConvergedError` with IPOPT's status."""
+    if not sol.ok:
+        worst = ", ".join(f"{n} ({e:.3g})" for n, e in sol.violations()[:5])
+        raise NotConvergedError("design NLP", sol.return_status, worst)
+    return sol

@@ -1,0 +1,271 @@
+"""How the design NLP is solved: start heuristics (:func:`initial_guess`), the periodic model's
+homotopy from the quasi-static optimum, the relaxed-rating fallback, multi-start and the best
+over sail counts. Every helper returns a new array or solution; none edits one in place."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from functools import partial
+
+import numpy as np
+
+from sailopt.physics.tilt import breakdown_angle_rad
+
+from . import periodic as dp
+from .layout import bin_parts, with_monodromy
+from .nlp import DesignNLP, design_nlp, tilt_terms_of
+from .solution import DesignSolution, tighten_leg_rate_bound, trim_windage
+from .spec import DESIGN_NAMES, OBJECTIVE_UNITS, DesignSpec, Site, qs_spec
+
+
+def _soften_to_actuator(nlp: DesignNLP, x: np.ndarray, site: Site, bounds) -> np.ndarray:
+    """The start with its spring stiffness lowered until its period lets the windage actuator
+    swing the full range in half a cycle (×1.25): a start too stiff for the actuator can only
+    vent, has no power, and IPOPT then stops at the no-swing stationary point (T ∝ k^−1/2)."""
+    i = nlp.layout.index("stiffness_N_m")
+    _, outs = nlp.evaluate(x, site)
+    need = 1.25 * math.pi * (bounds["windage"][1] - nlp.spec.constants.vented_windage) \
+        / float(site.windage_rate_max_per_s)
+    x = np.array(x, dtype=float)
+    if outs["period_s"] < need:
+        x[i] = float(np.clip(x[i] * (outs["period_s"] / need) ** 2, *bounds["stiffness_N_m"]))
+    return x
+
+
+def _stiffen_to_stability(nlp: DesignNLP, x: np.ndarray, site: Site, bounds,
+                          limits) -> np.ndarray:
+    """The start with its spring stiffness raised (bisection in log k, within its bounds) until
+    the tilt mode's eigenvalue at rest is twice the limit's: an unstable start has an imaginary
+    tilt frequency, where neither power model is defined."""
+    i = nlp.layout.index("stiffness_N_m")
+    floor = float((limits or {}).get("rest_tilt_eigenvalue_min_rad2_s2", 0.0))
+    target = max(2.0 * floor, 1e-3)
+    x = np.array(x, dtype=float)
+
+    def eigenvalue(stiffness):
+        x[i] = stiffness
+        return float(nlp.evaluate(x, site)[1]["rest_tilt_eigenvalue_rad2_s2"])
+
+    lo, hi = x[i], float(bounds["stiffness_N_m"][1])
+    if eigenvalue(lo) >= target or eigenvalue(hi) < target:
+        x[i] = lo if eigenvalue(lo) >= target else hi
+        return x
+    for _ in range(40):
+        mid = math.sqrt(lo * hi)
+        lo, hi = (mid, hi) if eigenvalue(mid) < target else (lo, mid)
+    x[i] = hi
+    return x
+
+
+def initial_guess(nlp: DesignNLP, design0: dict, site, bounds, limits=None) -> np.ndarray:
+    """Physical x0: the given design values (the stiffness softened to the actuator, then
+    stiffened until the rest pose is stable, :func:`_stiffen_to_stability`), F_qs, G, F_des from
+    the model at the start, and per bin either (quasi-static) β_j at half the admissible
+    amplitude, u_j = 1 and the centring preload, or (periodic)
+    :func:`~.periodic.initial_bin_block`. ``design0``: start values by design name (config)."""
+    spec, layout = nlp.spec, nlp.layout
+    site = Site.of(site)
+    x = np.zeros(len(layout))
+    x = layout.with_values(x, {
+        name: float(design0[name]) if name in design0 else float(np.mean(bounds.get(
+            name, (0.0, 0.0)))) for name in DESIGN_NAMES})
+    x = _soften_to_actuator(nlp, x, site, bounds)
+    x = _stiffen_to_stability(nlp, x, site, bounds, limits)
+    home = nlp.evaluate(x, site)[1]["home_leg_lengths_m"]
+    x = layout.with_values(x, {name: value for name, value in (
+        ("leg_length_closed_m", 0.9 * min(home)), ("leg_length_open_m", 1.1 * max(home)))
+        if name not in design0})
+    beta_m = float(breakdown_angle_rad(*(layout.value(x, n) for n in (
+        "outer_diameter_m", "inner_diameter_m", "section_height_m")),
+        spec.constants.crest_position))
+    if not spec.periodic:
+        x = layout.with_bin_values(x, "amplitude_rad",
+                                   [0.5 * min(beta_m, spec.tilt_limit_rad)] * spec.n_bins)
+        x = layout.with_bin_values(x, "windage", [1.0] * spec.n_bins)
+        _, outs = nlp.evaluate(x, site)
+        return layout.with_bin_values(x, "preload_m", outs["preload_target_m"])
+    _, outs = nlp.evaluate(x, site)
+    terms = tilt_terms_of(outs, beta_m)
+    for j in range(spec.n_bins):
+        x = layout.with_bin_block(x, j, dp.initial_bin_block(
+            terms, float(site.air_density_kg_m3), float(outs["wind_at_sail_m_s"][j]),
+            min(beta_m, spec.tilt_limit_rad), bounds["period_s"],
+            (nlp.default_bounds() | bounds)["windage_schedule"], spec.n_intervals,
+            spec.degree, spec.constants))
+    return fill_monodromy(nlp, x, site)
+
+
+def fill_monodromy(nlp: DesignNLP, x: np.ndarray, site) -> np.ndarray:
+    """A periodic x with every bin's Ψ nodes set to the collocated variational equation along
+    its orbit (:func:`~.periodic.monodromy_nodes`)."""
+    spec, layout = nlp.spec, nlp.layout
+    site = Site.of(site)
+    N, K = spec.n_intervals, spec.degree
+    _, outs = nlp.evaluate(x, site)
+    terms = tilt_terms_of(outs)
+    for j in range(spec.n_bins):
+        block = layout.bin_block(x, j)
+        T, s, Z, U, _ = bin_parts(block, N, K)
+        q = terms.parameters(float(outs["wind_at_sail_m_s"][j]),
+                             -float(s) / terms.leg_rate_norm_m_rad,
+                             float(site.air_density_kg_m3), spec.constants.generator_efficiency)
+        psi, _ = dp.monodromy_nodes(Z, U, T, q, N, K, spec.constants)
+        x = layout.with_bin_block(x, j, with_monodromy(block, psi, N, K))
+    return x
+
+
+def periodic_start(nlp: DesignNLP, qs: DesignSolution, bounds: dict, site) -> np.ndarray:
+    """Physical x0 of the periodic NLP from a quasi-static optimum: its design, and per bin the
+    orbit of its cycle (:func:`~.periodic.bin_block_from_cycle`)."""
+    spec, layout = nlp.spec, nlp.layout
+    x = layout.with_values(np.zeros(len(layout)), {n: qs.value(n) for n in DESIGN_NAMES})
+    period = float(np.clip(qs.outputs["period_s"], *bounds["period_s"]))
+    beta, u, s = (qs.bin_values(n) for n in ("amplitude_rad", "windage", "preload_m"))
+    for j in range(spec.n_bins):
+        x = layout.with_bin_block(x, j, dp.bin_block_from_cycle(
+            period, beta[j], u[j], s[j], (nlp.default_bounds() | bounds)["windage_schedule"],
+            spec.n_intervals, spec.degree))
+    return fill_monodromy(nlp, x, site)
+
+
+def perturbed_designs(design0: dict, n_extra: int = 2, relative: float = 0.1,
+                      seed: int = 20261213) -> list[dict]:
+    """``design0`` and ``n_extra`` copies with every value scaled by a factor drawn uniformly
+    in [1 − relative, 1 + relative] (fixed seed, so every run uses the same starts)."""
+    rng = np.random.default_rng(seed)
+    names = sorted(design0)
+    out = [dict(design0)]
+    for _ in range(n_extra):
+        factors = rng.uniform(1.0 - relative, 1.0 + relative, len(names))
+        out.append({n: float(design0[n]) * f for n, f in zip(names, factors, strict=True)})
+    return out
+
+
+def start_designs(design0: dict, n_starts: int) -> list[dict]:
+    """The ``n_starts`` start designs of a multi-start: ``design0`` and n − 1 perturbed ones."""
+    if isinstance(n_starts, bool) or not isinstance(n_starts, int) or n_starts < 1:
+        raise ValueError(f"n_starts must be an integer >= 1, got {n_starts!r}")
+    return perturbed_designs(design0, n_starts - 1)
+
+
+def _stage_rows(stages, prefix: str = "") -> list[dict]:
+    return [{"stage": prefix + name, "status": s.return_status, "iterations": s.iterations,
+             "wall_time_s": s.wall_time_s} for name, s in stages]
+
+
+def solve_start(spec: DesignSpec, site, limits: dict, bounds: dict, design: dict,
+                relax_force: float = 10.0) -> DesignSolution:
+    """One start's whole solve (:func:`_solve_one`), its stages in ``stages``."""
+    stages: list = []
+    end = _solve_one(spec, Site.of(site), limits, bounds, design, stages, relax_force)
+    return end.with_changes(stages=_stage_rows(stages))
+
+
+def keep_best_start(spec: DesignSpec, ends: list[DesignSolution]) -> DesignSolution:
+    """The best converged end of a multi-start ("aep": largest, else smallest; the first start
+    when none converged), with every start listed in ``starts`` and every start's stages."""
+    good = [e for e in ends if e.ok]
+    sign = 1.0 if spec.objective == "aep" else -1.0
+    final = max(good, key=lambda e: sign * e.objective_value) if good else ends[0]
+    stages = final.stages
+    if len(ends) > 1:
+        stages = [dict(row, stage=f"start {k + 1}: {row['stage']}")
+                  for k, e in enumerate(ends) for row in e.stages]
+    unit = OBJECTIVE_UNITS[spec.objective]
+    starts = [{"start": k + 1, "status": e.return_status,
+               "objective": e.objective_value if e.ok else None, "unit": unit,
+               "kept": e is final} for k, e in enumerate(ends)]
+    return final.with_changes(stages=stages, starts=starts)
+
+
+def _solve_one(spec, site, limits, bounds, design0, stages, relax_force) -> DesignSolution:
+    """One start: the periodic homotopy (:func:`_solve_periodic`), or the quasi-static NLP cold
+    from the start and, if IPOPT fails there, with the leg-force rating relaxed ×``relax_force``
+    first and then the real problem warm-started from that optimum. A converged end has its
+    flat directions settled (:func:`~.solution.trim_windage`,
+    :func:`~.solution.tighten_leg_rate_bound`)."""
+    nlp = design_nlp(spec)
+    if spec.periodic:
+        final = _solve_periodic(spec, site, limits, bounds, design0, stages)
+        final = final.with_changes(quasi_static=stages[0][1])
+        if final.ok:
+            final = tighten_leg_rate_bound(nlp, final, site)
+        return final
+    x0 = initial_guess(nlp, design0, site, bounds, limits)
+    final = nlp.solve(site, limits, bounds, x0)
+    stages.append(("cold start", final))
+    if not final.ok:
+        lo, hi = bounds["leg_force_design_N"]
+        relaxed = dict(bounds) | {"leg_force_design_N": (lo, hi * relax_force)}
+        first = nlp.solve(site, limits, relaxed, x0)
+        stages.append(("relaxed leg-force rating", first))
+        if first.ok:
+            final = nlp.solve(site, limits, bounds, first.x, first.lam_x, first.lam_g,
+                              warm=True)
+            stages.append(("warm start from the relaxed optimum", final))
+    if final.ok:
+        final = tighten_leg_rate_bound(nlp, trim_windage(nlp, final, site), site)
+    return final
+
+
+def _solve_periodic(spec, site, limits, bounds, design0, stages) -> DesignSolution:
+    """The periodic model's homotopy: the quasi-static optimum; its cycles as orbits with the
+    design held; then the design freed, warm-started (a cold start from the study's start is
+    the fallback when the quasi-static NLP fails)."""
+    nlp = design_nlp(spec)
+    qs = solve_design(qs_spec(spec), site, limits, bounds, design0)
+    stages.append(("quasi-static design (start of the homotopy)", qs))
+    if not qs.ok:
+        x0 = initial_guess(nlp, design0, site, bounds, limits)
+        final = nlp.solve(site, limits, bounds, x0)
+        stages.append(("cold start", final))
+        return final
+    x0 = periodic_start(nlp, qs, bounds, site)
+    held = dict(bounds) | {n: (float(v), float(v)) for n, v in
+                           zip(DESIGN_NAMES, nlp.layout.design_part(x0), strict=True)}
+    orbits = nlp.solve(site, limits, held, x0)
+    stages.append(("orbits at the quasi-static design", orbits))
+    if not orbits.ok:
+        final = nlp.solve(site, limits, bounds, x0)
+        stages.append(("design free, from the quasi-static cycles", final))
+        return final
+    # a held variable's bound multiplier is its reduced gradient: meaningless once it is free
+    lam_x = orbits.lam_x.copy()
+    lam_x[:nlp.layout.n_design] = 0.0
+    final = nlp.solve(site, limits, bounds, orbits.x, lam_x, orbits.lam_g, warm=True)
+    stages.append(("design free, warm from the orbits", final))
+    return final
+
+
+def solve_design(spec: DesignSpec, site, limits: dict, bounds: dict, design0: dict,
+                 relax_force: float = 10.0, n_starts: int = 1,
+                 map_starts: Callable[[list[dict]], list[DesignSolution]] | None = None
+                 ) -> DesignSolution:
+    """The design NLP of ``spec`` solved from ``n_starts`` start designs (:func:`start_designs`),
+    each by :func:`solve_start` (quasi-static: cold, with the relaxed-rating homotopy as
+    fallback; periodic: from the quasi-static optimum), the best end kept
+    (:func:`keep_best_start`). ``map_starts`` (designs → ends, in order) lets a caller solve the
+    starts elsewhere, e.g. on Dask workers; by default they run here, one after another."""
+    designs = start_designs(design0, n_starts)
+    if map_starts is None:
+        ends = [solve_start(spec, site, limits, bounds, d, relax_force) for d in designs]
+    else:
+        ends = map_starts(designs)
+    return keep_best_start(spec, ends)
+
+
+def best_over_sail_counts(specs: list[DesignSpec], site, limits, bounds, design0,
+                          n_starts: int = 1, map_starts=None):
+    """Solve each n_sails and keep the best converged one ("aep": largest, else smallest);
+    returns (best or None, every solution). ``n_starts``: start designs per count;
+    ``map_starts(spec, designs)``: where the starts run (:func:`solve_design`)."""
+    sols = [solve_design(s, site, limits, bounds, design0, n_starts=n_starts,
+                         map_starts=None if map_starts is None else partial(map_starts, s))
+            for s in specs]
+    good = [s for s in sols if s.ok]
+    if not good:
+        return None, sols
+    maximise = specs[0].objective == "aep"
+    best = max(good, key=lambda s: s.objective_value if maximise else -s.objective_value)
+    return best, sols
