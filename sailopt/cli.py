@@ -41,6 +41,10 @@ def _cmd_run(args) -> int:
     if args.workers is not None and args.scheduler:
         raise StudyInputError("--workers and --scheduler: give one of them, not both")
     study = load_study(args.study)
+    if args.scheduler:  # probed and connected within seconds, before the study computes anything
+        from .studies.dask_client import check_scheduler
+
+        check_scheduler(args.scheduler)
     # an unusable or foreign output folder is refused before the study runs, not after
     out = check_output_folder(args.out if args.out else Path("results") / study.name,
                               study_path=args.study)

@@ -15,7 +15,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..errors import StudyInputError
 from .results import atomic_write_text, points_folder, points_store, to_json_text
 
 
@@ -76,13 +75,12 @@ def _existing(out_dir: Path | None, key: str, payload: dict) -> dict | None:
 
 
 def _client(ex: Execution):
+    if ex.scheduler:  # probed, then connected within a deadline; any failure is one input error
+        from .dask_client import connect_client
+
+        return connect_client(ex.scheduler), None
     from dask.distributed import Client, LocalCluster
 
-    if ex.scheduler:
-        try:
-            return Client(ex.scheduler, timeout="10s"), None
-        except OSError as exc:
-            raise StudyInputError(f"--scheduler: cannot reach {ex.scheduler!r} ({exc})") from None
     cluster = LocalCluster(n_workers=ex.workers, threads_per_worker=1, processes=True,
                            dashboard_address=None)
     return Client(cluster), cluster
