@@ -8,6 +8,7 @@ names the field path, the value given and what is allowed (FLORIS-style ``from_d
 from __future__ import annotations
 
 import math
+import unicodedata
 from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
@@ -53,19 +54,32 @@ def _model_of(annotation: Any) -> type[BaseModel] | None:
     return None
 
 
+SHOWN_CHARACTERS = 40
+"""Longest piece of a user's value (or of a file) that an error message repeats."""
+
+
+def sanitised(text: Any, limit: int = SHOWN_CHARACTERS) -> str:
+    """``text`` safe to print inside a one-line message: control, format and other invisible
+    characters (terminal escapes, bidirectional overrides, line separators) removed and at most
+    ``limit`` characters kept (a cut is marked with ``…``)."""
+    clean = "".join(ch for ch in str(text)
+                    if ch == " " or unicodedata.category(ch)[0] not in "CZ")
+    return clean if len(clean) <= limit else clean[: limit - 1] + "…"
+
+
 def _path(loc: tuple) -> str:
     out = ""
     for part in loc:
         if isinstance(part, int):
             out += f"[{part}]"
         else:
-            out += ("." if out else "") + str(part)
+            out += ("." if out else "") + sanitised(part)
     return out or "(top level)"
 
 
 def _show(value: Any) -> str:
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
+    """A given value as error messages show it: its repr, sanitised and capped."""
+    return sanitised(repr(value))
 
 
 def format_validation_error(err: ValidationError, model: type[BaseModel] | None) -> list[str]:

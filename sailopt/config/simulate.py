@@ -87,7 +87,18 @@ class WindInputConfig(Strict):
         return self
 
 
+MAX_STEPS = 2_000_000
+"""Most integration steps of one run (duration_s / step_s)."""
+MAX_STORED_INTERVALS = 200_000
+"""Most output intervals of a run's stored time series: it keeps steps // output_every + 1 rows
+(at most 200,001; the largest allowed run, 2,000,000 steps, keeps every 10th step or fewer)."""
+
+
 class SimulationConfig(Strict):
+    """Run length ``duration_s`` (s, at most 7200) in steps of ``step_s`` (s), at most
+    2,000,000 steps; ``output_every``: the stored time series keeps every n-th step, at most
+    200,001 rows (the run's figures use every step)."""
+
     duration_s: Annotated[float, Field(gt=0, le=7200, allow_inf_nan=False)] = 60.0
     step_s: Annotated[float, Field(gt=0, le=0.1, allow_inf_nan=False)] = 0.005
     method: Literal["rk4", "cvodes"] = "rk4"
@@ -96,10 +107,17 @@ class SimulationConfig(Strict):
 
     @model_validator(mode="after")
     def _steps_bounded(self):
-        if self.duration_s / self.step_s > 2_000_000:
+        if self.duration_s / self.step_s > MAX_STEPS:
             raise ValueError("duration_s / step_s must be at most 2,000,000 steps")
         if self.duration_s < 2 * self.step_s:
             raise ValueError("duration_s must be at least two steps (2·step_s)")
+        steps = int(round(self.duration_s / self.step_s))
+        if steps // self.output_every > MAX_STORED_INTERVALS:
+            least = -(-steps // MAX_STORED_INTERVALS)
+            raise ValueError(f"output_every {self.output_every} would store "
+                             f"{steps // self.output_every + 1:,} rows of the {steps:,}-step "
+                             f"time series; at most {MAX_STORED_INTERVALS + 1:,} are stored: "
+                             f"give output_every >= {least}")
         return self
 
 

@@ -4,9 +4,15 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from .base import Finite, Fraction, Length, NonNegative, Positive, Strict
+from .polar import load_polar
+
+POLAR_BASE_DIR = "polar_base_dir"
+"""Key of the validation context that holds the study file's folder: with it, a polar file
+is read and checked while the study is validated (``sailopt validate`` finds what ``run``
+would)."""
 
 LegPair = Annotated[list[Annotated[int, Field(ge=0, le=5)]], Field(min_length=2, max_length=2)]
 
@@ -46,14 +52,26 @@ class AeroConfig(Strict):
     ``seed_constant``: the seeds' constant c_A (lift) and c_W (drag) on the seeds' area S_P — the
     papers give no values, so they are named assumptions of the study.
     ``ring_wing``: sailopt's smooth low-aspect-ratio ring-wing model with stall at β_M.
-    ``polar``: a CSV table (incidence_deg, c_A, c_W) given by ``polar_file`` (relative to the study)."""
+    ``polar``: a CSV table (incidence_deg, c_A, c_W) given by ``polar_file`` (relative to the study
+    file's folder), with its ``# reference_area:`` first line; validated with the study when the
+    validation context names that folder (:data:`POLAR_BASE_DIR`)."""
 
     model: Literal["seed_constant", "ring_wing", "polar"] = "ring_wing"
     c_A: Finite = 0.8
     c_W: NonNegative = 0.5
-    polar_file: str | None = None
+    polar_file: str | None = Field(default=None, max_length=4096)
     zero_drag_coefficient: NonNegative = 0.05
     oswald_efficiency: Fraction = 0.8
+
+    @field_validator("polar_file")
+    @classmethod
+    def _polar_file_usable(cls, value: str | None, info: ValidationInfo):
+        """The file must exist, parse and state its reference area, as ``run`` needs it."""
+        context = info.context or {}
+        if value is None or info.data.get("model") != "polar" or POLAR_BASE_DIR not in context:
+            return value
+        load_polar(value, context[POLAR_BASE_DIR])  # PolarFileProblem is a ValueError
+        return value
 
     @model_validator(mode="after")
     def _polar_has_file(self):

@@ -167,6 +167,47 @@ class SimulationResult:
         table = np.column_stack([c if c.ndim == 2 else c[:, None] for c in columns])
         return table.tolist()
 
+    def every(self, every: int) -> SimulationResult:
+        """Samples 0, every, 2·every, … of this result (the same values, fewer rows)."""
+        if not (isinstance(every, int | np.integer) and every >= 1):
+            raise ValueError(f"every must be an integer >= 1, got {every!r}")
+        return SimulationResult(**{f.name: getattr(self, f.name)[::every] for f in fields(self)})
+
+
+@dataclass(frozen=True)
+class DecimatedRun:
+    """A run of N steps whose samples were kept only every ``every`` steps, with the figures a
+    study needs at full resolution, so that its memory grows with N by 48 bytes a step (six
+    series), not by the ~430 of every column (:meth:`StationSimulator.simulate_decimated`).
+
+    ``samples``: the :class:`SimulationResult` rows at steps 0, every, 2·every, … (their own
+    times); ``windage`` (-) and the five ``*_work_J`` (J, as in :class:`SimulationResult`) at all
+    N + 1 samples; the extremes over all samples: ``tilt_max_rad``, ``leg_length_min_m``,
+    ``leg_length_max_m``, ``leg_force_abs_max_N`` and ``energy_balance_residual_abs_max_J`` (the
+    largest |ΔE_mech + W_PTO + W_friction − W_preload − W_aero|). Every figure equals, bit for bit,
+    the same figure of :meth:`StationSimulator.simulate`'s full result."""
+
+    samples: SimulationResult
+    every: int
+    step_s: float
+    n_steps: int
+    windage: np.ndarray
+    aero_work_J: np.ndarray
+    pto_work_J: np.ndarray
+    electrical_work_J: np.ndarray
+    friction_work_J: np.ndarray
+    preload_work_J: np.ndarray
+    tilt_max_rad: float
+    leg_length_min_m: float
+    leg_length_max_m: float
+    leg_force_abs_max_N: float
+    energy_balance_residual_abs_max_J: float
+
+    @property
+    def time_s(self) -> np.ndarray:
+        """Times of all N + 1 samples (s)."""
+        return self.step_s * np.arange(self.n_steps + 1)
+
 
 def _leg_column(name: str, leg: int) -> str:
     for unit in ("_m_s", "_m", "_N"):
@@ -175,18 +216,21 @@ def _leg_column(name: str, leg: int) -> str:
     return f"{name}_{leg + 1}"
 
 
-def _series(name: str, value, n_samples: int, width: int | None = None) -> np.ndarray:
+def _series(name: str, value, n_samples: int, width: int | None = None,
+            copy: bool = True) -> np.ndarray:
+    """``value`` checked and shaped to one row per sample; ``copy=False`` leaves a scalar or a
+    ``width``-vector as a read-only broadcast view (no memory per sample)."""
     arr = np.asarray(value, dtype=float)
     target = (n_samples,) if width is None else (n_samples, width)
     if width is not None and arr.ndim == 1 and arr.size == width:
         arr = np.broadcast_to(arr, target)
     elif arr.ndim == 0:
-        arr = np.full(target, float(arr))
+        arr = np.full(target, float(arr)) if copy else np.broadcast_to(arr, target)
     if arr.shape != target or not np.all(np.isfinite(arr)):
         single = "a scalar" if width is None else f"a scalar or {width} values"
         raise ValueError(f"{name} must be finite: {single} or an array of shape {target} (one row "
                          f"per sample), got shape {np.shape(value)}")
-    return np.array(arr)
+    return np.array(arr) if copy else arr
 
 
 class StationSimulator:
@@ -301,6 +345,51 @@ class StationSimulator:
         traj = self.integrate_samples(xa0, samples, step_s, method)
         return self.assemble_result(np.hstack([xa0[:, None], traj]), samples, step_s)
 
+    def simulate_decimated(self, x0, step_s: float, n_steps: int, wind_speed_m_s,
+                           wind_direction_rad, preloads_m=0.0, method: str = "rk4",
+                           every: int = 1,
+                           progress: Callable[[int, int], None] | None = None) -> DecimatedRun:
+        """:meth:`simulate`, streamed: the run is integrated and evaluated ``_CHUNK`` steps at a
+        time and only every ``every``-th sample is kept whole (:class:`DecimatedRun`), so memory
+        stays bounded at any run length. ``progress(steps_done, n_steps)`` is called after each
+        chunk. The figures are those of :meth:`simulate` bit for bit (same steps, same order)."""
+        if method not in ("rk4", "cvodes"):
+            raise ValueError(f"method must be 'rk4' or 'cvodes', got {method!r}")
+        if not (isinstance(every, int | np.integer) and every >= 1):
+            raise ValueError(f"every must be an integer >= 1, got {every!r}")
+        n = _check_run(step_s, n_steps)
+        x0 = np.asarray(x0, dtype=float).ravel()
+        if x0.shape != (STATE_SIZE,) or not np.all(np.isfinite(x0)):
+            raise ValueError(f"x0 must be a finite 12-state, got {x0!r}")
+        speed = _speed_series(wind_speed_m_s, n)
+        direction = _series("wind_direction_rad", wind_direction_rad, n + 1, copy=False)
+        lc = _series("preloads_m", preloads_m, n + 1, 6, copy=False)
+        kept = np.arange(0, n + 1, every)
+        sink = _DecimatingSink(n, kept, step_s)
+        x = np.concatenate([x0, np.zeros(_N_WORK)])
+        for start in range(0, n, _CHUNK):
+            stop = min(n, start + _CHUNK)
+            chunk = np.column_stack([speed[start:stop + 1], direction[start:stop + 1],
+                                     lc[start:stop + 1]])  # samples start … stop
+            inputs = np.hstack([chunk[:-1], chunk[1:]])
+            out = self._integrate(method, x, inputs, step_s)
+            if not np.all(np.isfinite(out)):
+                first = start + int(np.argmax(~np.all(np.isfinite(out), axis=0)))
+                raise NotConvergedError("simulation", f"non-finite state at step {first + 1}",
+                                        f"step_s = {step_s} may be too large for the stiffest "
+                                        "mode")
+            xa = np.hstack([x[:, None], out])  # states at samples start … stop
+            last = stop == n  # the final sample is evaluated with the last chunk
+            upto = xa.shape[1] if last else xa.shape[1] - 1
+            lc_rate = np.diff(chunk[:, 2:8], axis=0) / step_s
+            if last:
+                lc_rate = np.vstack([lc_rate, lc_rate[-1:]])
+            sink.add(start, self, xa[:, :upto], chunk[:upto], lc_rate[:upto])
+            x = out[:, -1].copy()
+            if progress is not None:
+                progress(stop, n)
+        return sink.result(every)
+
     def integrate_samples(self, xa0, samples: np.ndarray, step_s: float,
                           method: str = "rk4") -> np.ndarray:
         """Advance the augmented state xa0 (12 states + 5 accumulated works, J) over the N steps
@@ -335,6 +424,81 @@ class StationSimulator:
             gravity_energy_J=energy[1], leg_potential_energy_J=energy[2], aero_work_J=work[0],
             pto_work_J=work[1], electrical_work_J=work[2], friction_work_J=work[3],
             preload_work_J=work[4])
+
+
+class _DecimatingSink:
+    """What :meth:`StationSimulator.simulate_decimated` keeps of a streamed run: the rows of the
+    kept samples, windage and works at every sample, and running extremes (NaN propagates as in
+    ``np.max``)."""
+
+    _PER_LEG = ("leg_lengths_m", "leg_rates_m_s", "leg_forces_N")
+
+    def __init__(self, n_steps: int, kept: np.ndarray, step_s: float):
+        self.n, self.kept, self.step_s = n_steps, kept, step_s
+        self.windage = np.empty(n_steps + 1)
+        self.work = np.empty((_N_WORK, n_steps + 1))
+        m = kept.size
+        self.rows = {f.name: np.empty((m, STATE_SIZE) if f.name == "state" else
+                                      (m, 6) if f.name in (*self._PER_LEG, "preloads_m") else m)
+                     for f in fields(SimulationResult) if f.name != "time_s"}
+        self.extremes = {"tilt": -np.inf, "L_min": np.inf, "L_max": -np.inf, "f": -np.inf,
+                         "residual": -np.inf}
+        self.mech0 = None
+
+    def add(self, start: int, sim: StationSimulator, xa: np.ndarray, samples: np.ndarray,
+            lc_rate: np.ndarray) -> None:
+        """Samples ``start`` … ``start + m − 1``: augmented states xa ((12 + 5) × m), their input
+        rows (m × 8) and preload rates (m × 6)."""
+        m = xa.shape[1]
+        L, Ldot, f, tilt, windage, power, energy = sim._evaluate_outputs(
+            xa[:STATE_SIZE], samples[:, 2:8].T, lc_rate.T, samples[:, :2].T)
+        work = xa[STATE_SIZE:]
+        self.windage[start:start + m] = windage.ravel()
+        self.work[:, start:start + m] = work
+        mech = energy[0] + energy[1] + energy[2]
+        if self.mech0 is None:
+            self.mech0 = mech[0]
+        residual = mech - self.mech0 + work[1] + work[3] - work[4] - work[0]
+        ext = self.extremes
+        ext["tilt"] = np.maximum(ext["tilt"], np.max(tilt))
+        ext["L_min"] = np.minimum(ext["L_min"], L.min())
+        ext["L_max"] = np.maximum(ext["L_max"], L.max())
+        ext["f"] = np.maximum(ext["f"], np.abs(f).max())
+        ext["residual"] = np.maximum(ext["residual"], np.max(np.abs(residual)))
+        lo, hi = np.searchsorted(self.kept, [start, start + m])
+        local = self.kept[lo:hi] - start
+        if local.size == 0:
+            return
+        r = self.rows
+        r["state"][lo:hi] = xa[:STATE_SIZE, local].T
+        r["wind_speed_m_s"][lo:hi] = samples[local, 0]
+        r["wind_direction_rad"][lo:hi] = samples[local, 1]
+        r["windage"][lo:hi] = windage[0, local]
+        r["preloads_m"][lo:hi] = samples[local, 2:8]
+        for name, arr in zip(self._PER_LEG, (L, Ldot, f), strict=True):
+            r[name][lo:hi] = arr[:, local].T
+        r["tilt_rad"][lo:hi] = tilt[0, local]
+        for i, name in enumerate(("aero_power_W", "pto_power_W", "electrical_power_W",
+                                  "friction_power_W", "preload_power_W")):
+            r[name][lo:hi] = power[i, local]
+        for i, name in enumerate(("kinetic_energy_J", "gravity_energy_J",
+                                  "leg_potential_energy_J")):
+            r[name][lo:hi] = energy[i, local]
+        for i, name in enumerate(("aero_work_J", "pto_work_J", "electrical_work_J",
+                                  "friction_work_J", "preload_work_J")):
+            r[name][lo:hi] = work[i, local]
+
+    def result(self, every: int) -> DecimatedRun:
+        samples = SimulationResult(time_s=self.step_s * self.kept, **self.rows)
+        ext = self.extremes
+        return DecimatedRun(
+            samples=samples, every=int(every), step_s=self.step_s, n_steps=self.n,
+            windage=self.windage, aero_work_J=self.work[0], pto_work_J=self.work[1],
+            electrical_work_J=self.work[2], friction_work_J=self.work[3],
+            preload_work_J=self.work[4], tilt_max_rad=float(ext["tilt"]),
+            leg_length_min_m=float(ext["L_min"]), leg_length_max_m=float(ext["L_max"]),
+            leg_force_abs_max_N=float(ext["f"]),
+            energy_balance_residual_abs_max_J=float(ext["residual"]))
 
 
 def _call_buffered(fn: ca.Function, args: list[np.ndarray], results: list[np.ndarray]) -> None:

@@ -4,9 +4,12 @@ a :class:`StudyInputError` that names the config section, so the user sees which
 from __future__ import annotations
 
 import math
+import sys
+import time
 from contextlib import contextmanager
 from pathlib import Path
 
+from ..config.polar import PolarFileProblem, load_polar, polar_input_error
 from ..config.site import SiteConfig
 from ..config.station import AeroConfig, PlatformConfig, SailConfig
 from ..errors import StudyInputError
@@ -23,6 +26,44 @@ def section(name: str):
         raise
     except ValueError as exc:
         raise StudyInputError(f"{name}: {exc}") from None
+
+
+class ProgressBar:
+    """A one-line progress bar on stderr for a long loop of a study (off when ``quiet``). It
+    appears only once the loop has run for ``after_s`` seconds, so short runs print nothing, and
+    redraws only when a whole percent more is done. ``total`` and ``unit``: what is counted
+    (e.g. 7200, "s" of simulated time)."""
+
+    def __init__(self, label: str, total: float, unit: str = "", quiet: bool = False,
+                 after_s: float = 1.0, stream=None):
+        self.label, self.total, self.unit, self.quiet = label, float(total), unit, quiet
+        self.after_s = after_s
+        self.stream = stream if stream is not None else sys.stderr
+        self.started = time.monotonic()
+        self.shown = False
+        self._percent = -1
+
+    def update(self, done: float) -> None:
+        if self.quiet or self.total <= 0:
+            return
+        if not self.shown and time.monotonic() - self.started < self.after_s:
+            return
+        percent = int(100 * min(max(done / self.total, 0.0), 1.0))
+        if percent == self._percent:
+            return
+        self._percent, self.shown = percent, True
+        filled = percent * 30 // 100
+        unit = f" {self.unit}" if self.unit else ""
+        self.stream.write(f"\r  [{'#' * filled}{'.' * (30 - filled)}] {done:,.0f}/"
+                          f"{self.total:,.0f}{unit} {self.label} ({percent} %)")
+        self.stream.flush()
+
+    def close(self) -> None:
+        """End the line (if the bar was shown)."""
+        if self.shown:
+            self.stream.write("\n")
+            self.stream.flush()
+            self.shown = False
 
 
 def air_density_kg_m3(site: SiteConfig) -> float:
@@ -65,7 +106,9 @@ def sail_proportions(cfg: SailConfig) -> sail.TorusSail:
 
 def aero_model(cfg: AeroConfig, breakdown_angle_rad: float, aspect_ratio: float,
                base_dir: Path | None):
-    """The study's coefficient model; ``ring_wing`` stalls at the profile's breakdown angle."""
+    """The study's coefficient model; ``ring_wing`` stalls at the profile's breakdown angle; a
+    ``polar`` table is read by the parser that validated it (:func:`sailopt.config.polar.load_polar`,
+    relative to ``base_dir``, the study file's folder), its errors naming ``aero.polar_file``."""
     with section("aero"):
         if cfg.model == "seed_constant":
             return aero.SeedConstantAero(cfg.c_A, cfg.c_W)
@@ -74,10 +117,10 @@ def aero_model(cfg: AeroConfig, breakdown_angle_rad: float, aspect_ratio: float,
                                      zero_lift_drag_coefficient=cfg.zero_drag_coefficient,
                                      oswald_efficiency=cfg.oswald_efficiency,
                                      stall_angle_rad=breakdown_angle_rad)
-        path = Path(cfg.polar_file)
-        if not path.is_absolute() and base_dir is not None:
-            path = base_dir / path
-        return aero.PolarTable.from_csv(path)
+        try:
+            return load_polar(cfg.polar_file, base_dir)
+        except PolarFileProblem as exc:
+            raise polar_input_error(exc, cfg.polar_file) from None
 
 
 def platform_geometry(cfg: PlatformConfig) -> PlatformGeometry:

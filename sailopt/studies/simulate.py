@@ -18,6 +18,8 @@ from ..physics.legs import LegModel
 from ..physics.limits import drag_device_power_coefficient_max
 from ..problems.audit import audit_power, audit_summary, format_audit
 from ..problems.simulation import (
+    DecimatedRun,
+    SimulationResult,
     StationSimulator,
     constant_windage_law,
     in_phase_windage_law,
@@ -114,12 +116,30 @@ def run_simulate(study: SimulateStudy, base_dir: Path | None = None, quiet: bool
     x0 = static_equilibrium(model, preload)
     speed = wind_record(study, n, hub)
     alpha = math.radians(study.wind.direction_deg)
-    res = StationSimulator(model, law).simulate(x0, sim_cfg.step_s, n, speed, alpha, preload,
-                                                sim_cfg.method)
+    bar = build.ProgressBar("simulated", sim_cfg.duration_s, "s", quiet)
+    # streamed: the time series is kept every output_every steps, the figures at every step
+    res = StationSimulator(model, law).simulate_decimated(
+        x0, sim_cfg.step_s, n, speed, alpha, preload, sim_cfg.method, every=sim_cfg.output_every,
+        progress=lambda done, total: bar.update(sim_cfg.duration_s * done / total))
+    bar.close()
     return simulation_outcome(study, model, sail, res, speed)
 
 
-def simulation_outcome(study, model, sail, res, speed):
+def _extremes(res: SimulationResult | DecimatedRun) -> dict[str, float]:
+    """Peak tilt (rad), shortest and longest leg (m), peak |leg force| (N) and peak |energy
+    balance residual| (J) over every sample, of a full or a streamed run (equal figures)."""
+    if isinstance(res, DecimatedRun):
+        return {"tilt": res.tilt_max_rad, "L_min": res.leg_length_min_m,
+                "L_max": res.leg_length_max_m, "f": res.leg_force_abs_max_N,
+                "residual": res.energy_balance_residual_abs_max_J}
+    return {"tilt": float(np.max(res.tilt_rad)), "L_min": float(res.leg_lengths_m.min()),
+            "L_max": float(res.leg_lengths_m.max()), "f": float(np.abs(res.leg_forces_N).max()),
+            "residual": float(np.max(np.abs(res.energy_balance_residual_J)))}
+
+
+def simulation_outcome(study, model, sail, res: SimulationResult | DecimatedRun, speed):
+    """The result of a run: ``res`` is a full :class:`SimulationResult` (control studies) or a
+    streamed :class:`DecimatedRun` (simulate studies), which give the same figures."""
     pf, sim_cfg = study.platform, study.simulation
     t = res.time_s
     half = t >= 0.5 * t[-1]  # averages over the second half: start-up transient left out
@@ -132,9 +152,10 @@ def simulation_outcome(study, model, sail, res, speed):
     p_el, p_fric = mean(res.electrical_work_J), mean(res.friction_work_J)
     v_mean = float(np.mean(speed[half]))
     rho = model.air_density_kg_m3
-    residual = float(np.max(np.abs(res.energy_balance_residual_J)))
+    ext = _extremes(res)
+    residual = ext["residual"]
     scale = max(float(np.max(np.abs(res.aero_work_J))), 1.0)
-    tilt_max = math.degrees(float(np.max(res.tilt_rad)))
+    tilt_max = math.degrees(ext["tilt"])
     n_sails = study.sail.n_sails
     areas = {"sail planform": n_sails * sail.planform_area_m2,
              "sail frontal": n_sails * sail.frontal_area_m2}
@@ -149,10 +170,9 @@ def simulation_outcome(study, model, sail, res, speed):
                              "sailopt consistent", max(p_aero, 0.0), v_mean, rho, areas, drag)
     cons = [
         constraint("peak tilt", tilt_max, None, sim_cfg.tilt_limit_deg, "deg"),
-        constraint("shortest leg", float(res.leg_lengths_m.min()), pf.leg_length_min_m, None, "m"),
-        constraint("longest leg", float(res.leg_lengths_m.max()), None, pf.leg_length_max_m, "m"),
-        constraint("peak leg force", float(np.abs(res.leg_forces_N).max()), None,
-                   pf.leg_force_rating_N, "N"),
+        constraint("shortest leg", ext["L_min"], pf.leg_length_min_m, None, "m"),
+        constraint("longest leg", ext["L_max"], None, pf.leg_length_max_m, "m"),
+        constraint("peak leg force", ext["f"], None, pf.leg_force_rating_N, "N"),
         constraint("energy balance residual / aero work", residual / scale, None, 1e-4, "-"),
     ]
     failures = [c["name"] for c in cons if not c["satisfied"]]
@@ -182,9 +202,14 @@ def simulation_outcome(study, model, sail, res, speed):
                    "step_s": sim_cfg.step_s},
         "status": "feasible" if not failures else "infeasible"})
     every = sim_cfg.output_every
-    header = res.csv_header()
-    rows = res.to_csv_rows()
-    bundle.add_table("timeseries", header, [list(r) for r in rows[::every]])
+    if isinstance(res, DecimatedRun):
+        if res.every != every:
+            raise ValueError(f"the run kept every {res.every}th sample, the study asks for "
+                             f"every {every}th")
+        table = res.samples
+    else:
+        table = res.every(every)  # the same rows as every row's list, sliced
+    bundle.add_table("timeseries", table.csv_header(), table.to_csv_rows())
     text = "\n".join([
         f"simulate study '{study.name}': {study.wind.kind} wind {v_mean:.3g} m/s, "
         f"{sim_cfg.duration_s:g} s",

@@ -91,6 +91,7 @@ def run_sizing(study: SizingStudy, base_dir: Path | None = None, quiet: bool = F
         _, v_low, area_low, split_low = min(cases, key=lambda c: c[1])
         cases.append((f"sized at {v_low:g} m/s, unfolded at {study.loads.fold_speed_m_s:g} m/s",
                       study.loads.fold_speed_m_s, area_low, split_low))
+    bar = build.ProgressBar("poses", len(cases) * len(grid), "", quiet)
     for label, v, area, split in cases:
         s = split.sail
         a_ref = _reference_area_m2(model.reference_area_kind, split, area)
@@ -113,6 +114,7 @@ def run_sizing(study: SizingStudy, base_dir: Path | None = None, quiet: bool = F
             worst["L_max"] = max(worst["L_max"], float(lengths.max()))
             pose_rows.append([label, v, math.degrees(alpha), math.degrees(phi), v_ac, cl, cd,
                               *w.tolist(), *lengths.tolist(), *forces.tolist(), kappa])
+            bar.update(len(pose_rows))
         worst["force"] = max(worst["force"], case_force)
         worst["kappa"] = max(worst["kappa"], case_kappa)
         p_wind = float(free_stream_power_W(rho, area, v))
@@ -135,6 +137,7 @@ def run_sizing(study: SizingStudy, base_dir: Path | None = None, quiet: bool = F
                                        "seed 000 eq. 1 sizing", study.sizing.rated_power_W, v,
                                        rho, areas, drag)
 
+    bar.close()
     constraints.append(constraint("leg force, worst pose and case", worst["force"], None,
                                   pf.leg_force_rating_N, "N"))
     constraints.append(constraint("condition number, worst pose", worst["kappa"], None,
