@@ -5,10 +5,9 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
-from . import __version__
+from ._version import __version__
 from .errors import SailoptError, StudyInputError
 
 
@@ -30,43 +29,17 @@ def _cmd_validate(args) -> int:
 
 
 def _cmd_run(args) -> int:
-    from .config.loader import load_study
-    from .studies.ownership import OutputLock, check_output_folder
-    from .studies.points import Execution
-    from .studies.registry import runner_for, study_dir
-    from .studies.results import run_info, write_bundle
+    from .api import check_execution_options, load_study, run
 
-    if args.workers is not None and args.workers < 1:
-        raise StudyInputError(f"--workers: must be at least 1, got {args.workers}")
-    if args.workers is not None and args.scheduler:
-        raise StudyInputError("--workers and --scheduler: give one of them, not both")
+    check_execution_options(args.workers, args.scheduler)
     study = load_study(args.study)
-    if args.scheduler:  # probed and connected within seconds, before the study computes anything
-        from .studies.dask_client import check_scheduler
-
-        check_scheduler(args.scheduler)
-    # an unusable or foreign output folder is refused before the study runs, not after
-    out = check_output_folder(args.out if args.out else Path("results") / study.name,
-                              study_path=args.study)
-    try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise StudyInputError(f"cannot use {str(out)!r} ({exc.strerror})", "--out") from None
-    with OutputLock(out):
-        ex = Execution(out_dir=out, resume=args.resume, workers=args.workers,
-                       scheduler=args.scheduler, quiet=args.quiet)
-        t0 = time.perf_counter()
-        outcome = runner_for(study.kind)(study, base_dir=study_dir(args.study), quiet=args.quiet,
-                                         execution=ex)
-        outcome.bundle.result["run"] = run_info(time.perf_counter() - t0) | outcome.run_notes
-        from .reports.document import report_files
-
-        outcome.bundle.files.update(report_files(outcome.bundle.result, outcome.bundle.tables))
-        written = write_bundle(out, outcome.bundle)
-    print(outcome.summary)
-    print(f"result written to {written}")
-    if not outcome.ok:
-        for f in outcome.failures:
+    result = run(study, out=args.out if args.out else Path("results") / study.name,
+                 study_path=args.study, quiet=args.quiet, resume=args.resume,
+                 workers=args.workers, scheduler=args.scheduler, out_option="--out")
+    print(result.summary)
+    print(f"result written to {result.path}")
+    if not result.ok:
+        for f in result.failures:
             print(f"FAILED: {f}", file=sys.stderr)
         return 1
     return 0

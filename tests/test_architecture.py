@@ -16,7 +16,9 @@ LAYERS = {  # lower number = lower layer
     "config": 3,
     "studies": 4,
     "reports": 5,
-    "cli": 6, "__main__": 6, "__init__": 0, "bench": 6,
+    "cli": 6, "__main__": 6, "bench": 6, "api": 6,
+    # the package facade re-exports the API (lazily); the constants it pins live in _version
+    "__init__": 6, "_version": 0,
 }
 
 

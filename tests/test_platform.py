@@ -19,12 +19,10 @@ from sailopt.physics.platform import (
     leg_unit_vectors,
     leg_wrench_N,
     octahedral_singular_yaw_rad,
-    pose_from_seed_chain,
     sample_tilt_workspace,
     stiffness_matrix,
     tilt_pose,
     translational_and_rotational_condition,
-    upper_nodes_seed_chain,
     upper_nodes_world,
 )
 from sailopt.physics.rotations import (
@@ -35,6 +33,7 @@ from sailopt.physics.rotations import (
     skew,
     tilt_rotation,
 )
+from sailopt.physics.seed_chain import pose_from_seed_chain, upper_nodes_seed_chain
 
 RNG = np.random.default_rng(7)
 A_REG = 1.3

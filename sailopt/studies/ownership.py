@@ -19,7 +19,7 @@ import json
 import os
 from pathlib import Path
 
-from .. import __version__
+from .._version import __version__
 from ..errors import StudyInputError
 
 MARKER_NAME = ".sailopt-result"
@@ -45,9 +45,8 @@ def is_owned(folder: Path) -> bool:
 
 def _protected_folders(study_path: Path | None) -> list[Path]:
     """Folders no result folder may be, or contain: a result folder is deleted when replaced."""
-    import sailopt
-
-    found = [Path.cwd(), Path.home(), Path(sailopt.__file__).resolve().parent, Path("/")]
+    package = Path(__file__).resolve().parents[1]  # sailopt's own folder, without importing it
+    found = [Path.cwd(), Path.home(), package, Path("/")]
     if study_path is not None:
         found.append(Path(study_path).resolve().parent)
     return [p.resolve() for p in found]

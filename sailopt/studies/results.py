@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import BLAS_THREAD_VARIABLES, __version__
+from .._version import BLAS_THREAD_VARIABLES, __version__
 from ..errors import StudyInputError
 from .ownership import MARKER_NAME, check_output_folder, hidden_sibling, is_owned, marker_text
 
