@@ -33,6 +33,10 @@ def _cmd_run(args) -> int:
 
     check_execution_options(args.workers, args.scheduler)
     study = load_study(args.study)
+    if args.scheduler:  # probed and connected within seconds, before the study computes anything
+        from .studies.dask_client import check_scheduler
+
+        check_scheduler(args.scheduler)
     result = run(study, out=args.out if args.out else Path("results") / study.name,
                  study_path=args.study, quiet=args.quiet, resume=args.resume,
                  workers=args.workers, scheduler=args.scheduler, out_option="--out")
