@@ -129,18 +129,16 @@ def station_3d_png(result: dict) -> bytes:
 
 
 def design_3d_png(result: dict) -> bytes:
-    from ..physics.platform import PlatformGeometry
+    from ..physics.station import Design
 
-    d = {k: v["value"] for k, v in result["design"].items() if isinstance(v, dict)}
-    geom = PlatformGeometry.octahedral(d["upper_side_m"], d["lower_side_m"],
-                                       d["platform_height_m"])
+    d = Design.from_values(result["design"])
     beta = math.radians(result["study"]["limits"]["tilt_deg"])
     return station_drawing_png(
-        geom, result["kpis"]["tilt_pivot_height_m"], d["outer_diameter_m"],
-        d["inner_diameter_m"], d["mast_length_m"], beta,
-        f"optimum: {int(d['n_sails'])} sail(s) of D = {d['outer_diameter_m']:.2f} m, mast "
-        f"{d['mast_length_m']:.2f} m, platform a/b/H = {d['upper_side_m']:.2f}/"
-        f"{d['lower_side_m']:.2f}/{d['platform_height_m']:.2f} m")
+        d.platform(), result["kpis"]["tilt_pivot_height_m"], d.outer_diameter_m,
+        d.inner_diameter_m, d.mast_length_m, beta,
+        f"optimum: {d.n_sails} sail(s) of D = {d.outer_diameter_m:.2f} m, mast "
+        f"{d.mast_length_m:.2f} m, platform a/b/H = {d.upper_side_m:.2f}/"
+        f"{d.lower_side_m:.2f}/{d.platform_height_m:.2f} m")
 
 
 def sizing_figures(result: dict, tables: dict) -> dict[str, bytes]:
