@@ -109,8 +109,8 @@ class OutputLock:
 
     An OS advisory lock (``fcntl.flock``; ``msvcrt.locking`` on Windows) on the hidden file
     ``.<name>.lock`` beside the folder, removed on release: the OS releases the lock when the
-    process ends, however it ends, so a file left by a killed run is no stale lock. A second run is refused at once (exit 2), before it
-    computes anything."""
+    process ends, however it ends, so a file left by a killed run is no stale lock. A second
+    run is refused at once (exit 2), before it computes anything."""
 
     def __init__(self, out: Path, option: str = "--out"):
         self.out = Path(out)
