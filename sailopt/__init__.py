@@ -22,7 +22,7 @@ for _name in BLAS_THREAD_VARIABLES:
 
 _API_NAMES = ("Constraint", "Design", "DesignProblem", "DesignSolution", "ModelConstants",
               "Quantity", "Result", "Sensitivity", "Site", "StationModel", "TiltTerms",
-              "load_study", "run")
+              "VerificationReport", "design_station", "load_study", "run", "verify")
 __all__ = ["BLAS_THREAD_VARIABLES", "__version__", *_API_NAMES]
 
 

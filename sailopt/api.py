@@ -29,10 +29,12 @@ from .physics.dynamics import StationModel
 from .physics.station import Design, ModelConstants, TiltTerms
 from .problems import design as dn
 from .problems.design import Site
+from .studies.verification import VerificationReport, design_station
 
 __all__ = ["Constraint", "Design", "DesignProblem", "DesignSolution", "ModelConstants",
            "Quantity", "Result", "Sensitivity", "Site", "StationModel", "TiltTerms",
-           "check_execution_options", "load_study", "run", "unit_of"]
+           "VerificationReport", "check_execution_options", "design_station", "load_study",
+           "run", "unit_of", "verify"]
 
 # the unit of a figure from its name's suffix (sailopt's naming rule: units are part of names)
 _SUFFIX_UNITS = (("_rad2_s2", "rad²/s²"), ("_Nm_rad", "N·m/rad"), ("_N_s_m", "N·s/m"),
@@ -423,3 +425,17 @@ class DesignProblem:
         counts = ", ".join(str(s.n_sails) for s in self.specs)
         return (f"DesignProblem({self.study.name!r}, {self.specs[0].power_model}, n_sails "
                 f"{counts}, {self.specs[0].n_bins} wind bins)")
+
+
+def verify(result_dir: str | Path, *, quick: bool = False, point: int | None = None,
+           workers: int | None = None, **options) -> VerificationReport:
+    """Verify a design or Pareto result in the consistent 3-D model (= ``sailopt verify``):
+    per bin a settled steady run with the design's own control, and unless ``quick`` the IEC
+    NTM and EOG runs; ``.holds``, ``.verdict.reasons``, ``.to_dict()``. ``point``: a Pareto
+    point's index (default the chosen design); ``workers``: a local Dask cluster. Other options
+    go to :func:`sailopt.studies.verification.verify`. Writes nothing."""
+    from .studies.points import Execution
+    from .studies.verification import verify as _verify
+
+    return _verify(result_dir, quick=quick, point=point,
+                   execution=Execution(quiet=True, workers=workers), **options)

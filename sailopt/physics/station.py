@@ -324,10 +324,19 @@ class Design:
             leg_rates_0_m_rad=g_0, leg_rates_90_m_rad=g_90,
             sail_height_m=self.platform_height_m + self.mast_length_m)
 
-    def station_model(self) -> StationModel:
-        """The design as the 12-state Newton–Euler :class:`StationModel` (numbers only), its
-        springs carrying the weight at home (free lengths offset by f_i/k: the constant-force
-        support that the design models assume).
+    def station_model(self, air_density_kg_m3: float = 1.225) -> StationModel:
+        """The design as the 12-state Newton–Euler :class:`StationModel` (numbers only) with
+        everything the design specifies: the sails (the design's ring-wing aerodynamics,
+        :meth:`aero`, on the planform area, at the mast top), the mast's mass per metre and the
+        platform mass (:meth:`mass_properties`), the octahedral platform, every leg's stiffness,
+        PTO damping, friction and generator efficiency, the vented windage u_min, the shear law,
+        the site's air density ρ (kg/m³).
+
+        The weight is carried by a constant-force support per leg, as the design models assume
+        (:mod:`sailopt.physics.tilt`): leg i pushes f_i (N, the share Jᵀf = weight at home) at
+        every length. A constant force f_i beside a spring k(L − L_home) is exactly a spring of
+        free length L_home + f_i/k, so the support is the free-length offset of each leg (the
+        springs then take only the motion about home); its force counts in the leg force.
 
         Returns
         -------
@@ -339,19 +348,27 @@ class Design:
         mass = self.mass_properties()
         m, l_cm, inertia = mass.mass_kg, mass.mass_centre_m, mass.inertia_kg_m2
         geom = self.platform()
-        J0 = pf.jacobian(geom, *geom.home_pose)
-        weight_forces = pf.leg_forces_from_jacobian_N(
-            J0, np.array([0, 0, -m * GRAVITY_M_S2, 0, 0, 0.0]))
         stiffness = self.stiffness_N_m
         legs = [LegModel(stiffness, float(L + f / stiffness), self.damping_N_s_m,
                          k.generator_efficiency, k.friction_N)
-                for L, f in zip(geom.home_leg_lengths_m, weight_forces, strict=True)]
+                for L, f in zip(geom.home_leg_lengths_m, self.support_forces_N(), strict=True)]
         # the torus is a thin ring: its polar moment is twice the diametral one
         body = MassProperties(m, l_cm, np.diag([inertia, inertia, 2.0 * inertia]), ())
+        aero = self.aero()
+        aero = replace(aero, aspect_ratio=float(aero.aspect_ratio),
+                       stall_angle_rad=float(aero.stall_angle_rad))
         return StationModel(
-            geometry=geom, legs=legs, mass=body,
-            aero=RingWingAero(aspect_ratio=self.aspect_ratio(),
-                              stall_angle_rad=float(self.breakdown_angle_rad())),
+            geometry=geom, legs=legs, mass=body, aero=aero,
             sail_area_m2=self.planform_area_m2(), aero_centre_height_m=self.mast_length_m,
             windage_min=k.vented_windage, shear_exponent=k.shear_exponent,
-            shear_reference_height_m=k.shear_reference_height_m)
+            shear_reference_height_m=k.shear_reference_height_m,
+            air_density_kg_m3=float(air_density_kg_m3))
+
+    def support_forces_N(self) -> np.ndarray:
+        """The constant-force support of each leg (6, N, compression positive): the leg forces
+        that carry the weight of the moving mass at home (numbers only)."""
+        geom = self.platform()
+        J0 = pf.jacobian(geom, *geom.home_pose)
+        weight = self.mass_properties().mass_kg * GRAVITY_M_S2
+        return np.asarray(pf.leg_forces_from_jacobian_N(
+            J0, np.array([0, 0, -weight, 0, 0, 0.0])), dtype=float)
