@@ -100,7 +100,9 @@ def _cmd_check(args) -> int:
     from .studies.certificate import certify, format_checks
 
     checks, result = certify(args.result_dir)
-    print(f"certificate of {result.get('study', {}).get('name', '?')} ({result.get('kind')}):")
+    study = result.get("study")
+    name = study.get("name", "?") if isinstance(study, dict) else "?"
+    print(f"certificate of {str(name)[:40]} ({str(result.get('kind'))[:40]}):")
     print(format_checks(checks))
     return 0 if all(c.ok for c in checks) else 1
 

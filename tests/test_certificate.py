@@ -44,7 +44,7 @@ def test_tampered_simulation_figure_fails(tmp_path, capsys):
     _edit(d, lambda r: r["kpis"].__setitem__("mean_electrical_power_W", 1.5 * r["kpis"]
                                               ["mean_electrical_power_W"]))
     assert main(["check", str(d)]) == 1
-    assert "FAIL mean_electrical_power_W reproduced" in capsys.readouterr().out
+    assert "FAIL result.json: kpis.mean_electrical_power_W: recorded" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("status", ["Maximum_Iterations_Exceeded", "Restoration_Failed"])
@@ -63,16 +63,17 @@ def test_infeasible_status_fails(tmp_path):
 
 def test_unusable_folder_exit_2(tmp_path, capsys):
     assert main(["check", str(tmp_path)]) == 2
-    (tmp_path / "result.json").write_text("{not json")
-    assert main(["check", str(tmp_path)]) == 2
-    assert "not a usable sailopt result" in capsys.readouterr().err
+    d = _copy(tmp_path, "seed_1kw_sizing")
+    (d / "result.json").write_text("{not json")
+    assert main(["check", str(d)]) == 2
+    assert "result.json is not JSON" in capsys.readouterr().err
 
 
-def test_incomplete_or_non_mapping_result_exit_2(tmp_path, capsys):
+def test_incomplete_result_fails_and_non_mapping_is_exit_2(tmp_path, capsys):
     d = _copy(tmp_path, "seed_1kw_sizing")
     _edit(d, lambda r: r.pop("kpis"))
-    assert main(["check", str(d)]) == 2
-    assert "lacks what a 'sizing' result records" in capsys.readouterr().err
+    assert main(["check", str(d)]) == 1
+    assert "FAIL result.json: kpis: missing" in capsys.readouterr().out
     (d / "result.json").write_text("[]")
     assert main(["check", str(d)]) == 2
     assert main(["report", str(d)]) == 2

@@ -1,21 +1,26 @@
-"""``sailopt check RESULT_DIR``: an independent re-check of a result, without the graph that made
-it. The design is rebuilt from result.json alone and re-evaluated with plain numpy on a denser grid
-than the study used (or re-simulated), every hardware limit is checked with its margin, the
-recorded figures must be reproduced within a stated tolerance, and the physics audit is re-run.
-Exit 0 only if every check holds; 1 if any fails (a recorded solver status other than success
-counts as a failure); 2 if the folder is not a usable result."""
+"""``sailopt check RESULT_DIR``: recompute, never trust. Every figure of result.json and every
+CSV cell is recomputed and compared (:mod:`.recompute`): the cheap deterministic kinds (sizing,
+seed_reproduction, simulate, control) are re-run from the stored study; a design result is
+rebuilt from its stored design values (:mod:`.design_rebuild`) and a Pareto result from its
+stored points (:mod:`.stored_points`), every figure recomputed by the code ``sailopt run`` uses,
+and each optimum re-solved to show it is a KKT point of the current model. On top, independent
+checks: the design re-evaluated with plain numpy on a denser grid, the 6-DOF model at rest,
+periodic orbits re-simulated, every hardware limit with its margin, the physics audit.
+Exit 0 only if every check holds; 1 if any fails (a figure that cannot be recomputed fails);
+2 if the folder is not a result."""
 
 from __future__ import annotations
 
-import json
 import math
-from dataclasses import dataclass
+import re
+import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 from ..config.loader import parse_study_dict
-from ..errors import StudyInputError
+from ..errors import SailoptError
 from ..physics.platform import (
     SingularPoseError,
     condition_number,
@@ -25,19 +30,20 @@ from ..physics.platform import (
 )
 from ..physics.station import Design
 from . import build
-from .results import load_tables
+from .ownership import MARKER_NAME
+from .recompute import (
+    REL_TOL,
+    Check,
+    compare_bundle,
+    file_set_checks,
+    non_finite_paths,
+    read_result_folder,
+    tree_differences,
+)
 
-REL_TOL = 1e-6  # recorded figures must be reproduced to this relative tolerance
-
-
-@dataclass(frozen=True)
-class Check:
-    name: str
-    value: float
-    limit: float | None
-    unit: str
-    ok: bool
-    note: str = ""
+KINDS = ("sizing", "seed_reproduction", "simulate", "control", "design", "pareto")
+RERUN_KINDS = ("sizing", "seed_reproduction", "simulate", "control")
+"""Kinds whose run is deterministic and takes seconds: the certificate runs them again."""
 
 
 def _limit(name, value, upper=None, lower=None, unit="", note="", rel_tol=1e-6) -> Check:
@@ -101,26 +107,6 @@ def _check_sizing(result: dict, study) -> list[Check]:
         Check("dense grid not below the study's worst force", worst_f, recorded, "N",
               worst_f >= recorded * (1 - REL_TOL)),
     ]
-
-
-def _check_simulation(result: dict, study, kind: str) -> list[Check]:
-    """Re-simulate from the study alone and compare the recorded figures; re-check limits."""
-    if kind == "control":
-        from .control import run_control as runner
-    else:
-        from .simulate import run_simulate as runner
-    from .points import Execution
-
-    fresh = runner(study, base_dir=None, quiet=True, execution=Execution(quiet=True))
-    fr = fresh.bundle.result
-    checks = [_reproduced(name, fr["kpis"][name], result["kpis"][name], "W")
-              for name in ("mean_electrical_power_W", "mean_aero_power_W")]
-    checks.append(_reproduced("peak tilt", fr["kpis"]["peak_tilt_deg"],
-                              result["kpis"]["peak_tilt_deg"], "deg"))
-    for c in fr["constraints"]:
-        checks.append(Check(c["name"], c["value"], c["upper"] if c["upper"] is not None
-                            else c["lower"], c["unit"], c["satisfied"]))
-    return checks
 
 
 def _check_design(result: dict, study, tables: dict) -> list[Check]:
@@ -260,51 +246,213 @@ def _audit_checks(result: dict, study) -> list[Check]:
     return out
 
 
-def certify(result_dir: str | Path) -> tuple[list[Check], dict]:
-    d = Path(result_dir)
+ReportNames = Callable[[dict, dict], set[str]]
+"""(result, tables) → the report and figure file names the result must have."""
+
+
+def _fail(name: str) -> Check:
+    return Check(name, 0.0, None, "-", False)
+
+
+def certify(result_dir: str | Path, report_names: ReportNames | None = None
+            ) -> tuple[list[Check], dict]:
+    """Every check of a result folder. ``report_names(result, tables)``: the report and
+    figure files the result must have (default: report.md, report.html and the figures
+    report.md shows). Raises
+    :class:`~sailopt.errors.StudyInputError` (exit 2) only for a folder that is not a result."""
+    d, result = read_result_folder(result_dir)
+    bad = non_finite_paths(result)
+    if bad:
+        return [_fail(f"result.json: {p} is not a finite number") for p in bad], result
+    kind = result.get("kind")
+    if kind not in KINDS:
+        return [_fail(f"result.json: kind {str(kind)[:40]!r} is not a study kind "
+                      f"({', '.join(KINDS)})")], result
     try:
-        result = json.loads((d / "result.json").read_text(encoding="utf-8"))
-        if not isinstance(result, dict):
-            raise TypeError("result.json must hold a mapping")
-        study = parse_study_dict(result["study"], str(d / "result.json"))
-    except FileNotFoundError:
-        raise StudyInputError("no result.json in this folder", str(d)) from None
-    except (ValueError, KeyError, TypeError) as exc:
-        raise StudyInputError(f"result.json is not a usable sailopt result ({exc})", str(d)) \
-            from None
+        study = parse_study_dict(result["study"], "result.json study")
+    except SailoptError as exc:
+        return [_fail(f"result.json: study is not a valid study "
+                      f"({str(exc).splitlines()[0][:80]})")], result
+    except (KeyError, TypeError, ValueError):
+        return [_fail("result.json: study is missing or not a mapping")], result
+    if study.kind != kind:
+        return [_fail(f"result.json: kind {kind!r} but the stored study is a {study.kind!r} "
+                      "study")], result
     try:
-        checks = [Check("recorded status", 0.0, None, "-",
-                        result.get("status") in ("feasible", "reproduced"),
-                        f"status {result.get('status')!r}")]
-        status = str(result.get("solver", {}).get("status", ""))
-        checks.append(Check("solver status", 0.0, None, "-",
-                            status in ("success", "Solve_Succeeded", "Solved_To_Acceptable_Level")
-                            or status.startswith("not appl"),
-                            status))
-        checks += [Check(f"recorded constraint: {c['name']}", c["value"], c["upper"] if c["upper"]
-                         is not None else c["lower"], c["unit"], bool(c["satisfied"]))
-                   for c in result.get("constraints", [])]
-        kind = result.get("kind")
-        if kind == "sizing":
-            checks += _check_sizing(result, study)
-        elif kind in ("simulate", "control"):
-            checks += _check_simulation(result, study, kind)
-        elif kind == "design":
-            checks += _check_design(result, study, load_tables(d))
-        elif kind == "pareto":
-            checks += _check_pareto(result)
-        checks += _audit_checks(result, study)
-    except (KeyError, TypeError, IndexError, AttributeError) as exc:
-        raise StudyInputError(f"result.json lacks what a {result.get('kind')!r} result records "
-                              f"({exc!r})", str(d)) from None
+        checks = _certify_kind(d, result, study, kind, report_names)
+    except Exception as exc:  # noqa: BLE001 - whatever cannot be recomputed fails, one line
+        text = str(exc).splitlines()[0][:100] if str(exc) else ""
+        checks = [_fail(f"cannot recompute the {kind} result: {type(exc).__name__}"
+                        + (f": {text}" if text else ""))]
     return checks, result
+
+
+def _certify_kind(d: Path, result: dict, study, kind: str,
+                  report_names: ReportNames | None) -> list[Check]:
+    checks = [Check("recorded status", 0.0, None, "-",
+                    result.get("status") in ("feasible", "reproduced"),
+                    f"status {result.get('status')!r}")]
+    points_dir = d / "points"
+    records: dict = {}
+    if points_dir.exists():
+        if points_dir.is_symlink() or not points_dir.is_dir():
+            checks.append(_fail("points: not a folder"))
+        else:
+            from .stored_points import sealed_points
+
+            records, sealed = sealed_points(points_dir)
+            checks += sealed
+    fresh, recompute_checks = _recompute(d, result, study, kind, records)
+    checks += recompute_checks
+    if fresh is None:
+        return checks
+    checks += compare_bundle(fresh.bundle, result, d, skip=_skipped(kind),
+                             skip_tables=_skipped_tables(kind))
+    status = str(result.get("solver", {}).get("status", ""))
+    checks.append(Check("solver status", 0.0, None, "-",
+                        status in ("success", "Solve_Succeeded", "Solved_To_Acceptable_Level")
+                        or status.startswith("not appl"), status))
+    checks += [Check(f"recorded constraint: {c['name']}", c["value"], c["upper"] if c["upper"]
+                     is not None else c["lower"], c["unit"], bool(c["satisfied"]))
+               for c in fresh.bundle.result.get("constraints", [])]
+    if kind == "sizing":
+        checks += _check_sizing(fresh.bundle.result, study)
+    elif kind == "design":
+        checks += _check_design(fresh.bundle.result, study, fresh.bundle.tables)
+    elif kind == "pareto":
+        checks += _check_pareto(fresh.bundle.result)
+    checks += _audit_checks(fresh.bundle.result, study)
+    expected = {"result.json", MARKER_NAME} | {f"{t}.csv" for t in fresh.bundle.tables}
+    if kind in ("control", "pareto"):
+        expected.add("points")
+    if report_names is not None:
+        expected |= set(report_names(result, fresh.bundle.tables))
+    else:
+        expected |= _report_files(d)
+    checks += file_set_checks(d, expected)
+    return checks
+
+
+def _recompute(d: Path, result: dict, study, kind: str, records: dict):
+    """(the freshly built outcome or None, the checks made on the way)."""
+    if kind in RERUN_KINDS:
+        return _rerun(study, kind, result, records)
+    if kind == "design":
+        return _recompute_design(d, result, study)
+    return _recompute_pareto(result, study, records)
+
+
+def recomputed(result_dir: str | Path):
+    """(result as stored, the recomputed outcome, the top-level keys and tables not compared)
+    of a result folder: what :func:`certify` compares, for tests that tamper with many copies."""
+    from .stored_points import sealed_points
+
+    d, result = read_result_folder(result_dir)
+    study = parse_study_dict(result["study"], "result.json study")
+    records = sealed_points(d / "points")[0] if (d / "points").is_dir() else {}
+    fresh, _ = _recompute(d, result, study, result["kind"], records)
+    return result, fresh, _skipped(result["kind"]), _skipped_tables(result["kind"])
+
+
+def _report_files(d: Path) -> set[str]:
+    """report.md, report.html and the figures report.md shows (figures and reports are
+    presentations of the certified figures, regenerated by ``sailopt report``; their bytes are
+    not compared)."""
+    try:
+        text = (d / "report.md").read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        text = ""
+    return {"report.md", "report.html", *re.findall(r"\bfig_[A-Za-z0-9_]+\.png", text)}
+
+
+def _skipped(kind: str) -> tuple[str, ...]:
+    if kind == "design":
+        from .design_rebuild import SOLVER_RECORDS
+
+        return ("run", "versions", *SOLVER_RECORDS)
+    return ("run", "versions")
+
+
+def _skipped_tables(kind: str) -> tuple[str, ...]:
+    if kind == "design":
+        from .design_rebuild import SOLVER_TABLES
+
+        return SOLVER_TABLES
+    return ()
+
+
+def _rerun(study, kind: str, result: dict, records: dict):
+    """The study run again (serially, its points stored in a scratch folder), and its points
+    compared with the stored ones."""
+    from .points import Execution, read_sealed
+    from .registry import runner_for
+    from .results import points_folder
+
+    with tempfile.TemporaryDirectory(prefix="sailopt-check-") as tmp:
+        out = Path(tmp) / "result"
+        fresh = runner_for(kind)(study, base_dir=None, quiet=True,
+                                 execution=Execution(out_dir=out, quiet=True))
+        store = points_folder(out)
+        fresh_points = {p.name: read_sealed(p) for p in sorted(store.glob("*.json"))} \
+            if store.is_dir() else {}
+    checks = []
+    if fresh_points or records:
+        diffs = [f"points/{n}: missing" for n in sorted(set(fresh_points) - set(records))]
+        diffs += [f"points/{n}: not a point of this study"
+                  for n in sorted(set(records) - set(fresh_points))]
+        for n in sorted(set(records) & set(fresh_points)):
+            diffs += tree_differences(fresh_points[n], records[n], f"points/{n}")
+        checks += [_fail(x) for x in diffs[:12]]
+        checks.append(Check(f"points: {len(fresh_points)} recomputed and compared",
+                            float(len(diffs)), 0.0, "differences", not diffs))
+    return fresh, checks
+
+
+def _recompute_design(d: Path, result: dict, study):
+    """The design rebuilt from its stored values, every figure rebuilt from it, and the
+    optimum re-solved: a KKT point of the current model stays put (objective to 1e-6)."""
+    from .design import design_outcome
+    from .design_rebuild import kkt_resolve, rebuilt_solution
+
+    spec, inputs, sol, sols = rebuilt_solution(study, result)
+    fresh = design_outcome(study, spec, sol, sols)
+    checks = []
+    solver = result["solver"]
+    its = sum(int(st["iterations"]) for st in solver["stages"])
+    checks.append(Check("solver record: iterations equal the sum over its stages",
+                        float(solver["iterations"]), float(its), "-",
+                        solver["iterations"] == its))
+    # the periodic model's re-solve took 195 s (17 iterations, 2 loaded cores): over the check's
+    # budget; its optimum is certified by the re-simulated orbits and Floquet multipliers instead
+    if sol.ok and not spec.periodic:
+        again = kkt_resolve(spec, inputs, sol)
+        err = abs(again.objective_value - sol.objective_value) / max(
+            abs(sol.objective_value), 1e-12)
+        checks.append(Check(f"KKT point of the current model: IPOPT from the stored design "
+                            f"({again.return_status}, {again.iterations} iterations)", err,
+                            1e-6, "relative objective change", again.ok and err <= 1e-6))
+    return fresh, checks
+
+
+def _recompute_pareto(result: dict, study, records: dict):
+    """The front rebuilt from the stored points, each re-evaluated at its x."""
+    from .pareto import pareto_outcome
+    from .stored_points import pareto_chains
+
+    if not records:
+        return None, [_fail("points/: missing (a Pareto result's designs are its points)")]
+    chains, checks = pareto_chains(study, records)
+    if chains is None:
+        return None, checks
+    return pareto_outcome(study, chains), checks
 
 
 def format_checks(checks: list[Check]) -> str:
     lines = [f"  {'':4} {'check':60} {'value':>12} {'limit':>12} unit"]
     for c in sorted(checks, key=lambda c: c.ok):
         lim = "" if c.limit is None else f"{c.limit:12.6g}"
-        lines.append(f"  {'ok  ' if c.ok else 'FAIL'} {c.name[:60]:60} {c.value:12.6g} "
+        name = f"{c.name[:60]:60}" if c.ok or len(c.name) <= 60 else c.name  # a failure in full
+        lines.append(f"  {'ok  ' if c.ok else 'FAIL'} {name} {c.value:12.6g} "
                      f"{lim:>12} {c.unit}" + (f"  ({c.note})" if c.note else ""))
     n_bad = sum(not c.ok for c in checks)
     lines.append(f"{len(checks) - n_bad} checks hold, {n_bad} fail")

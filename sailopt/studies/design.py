@@ -202,7 +202,17 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
                                               map_starts=_start_mapper(study, ex))
     shown = best or min(sols, key=lambda s: sum(e for _, e in s.violations()))
     spec = specs[[s.n_sails for s in sols].index(shown.n_sails)]
-    rho = site.air_density_kg_m3
+    return design_outcome(study, spec, shown, sols)
+
+
+def design_outcome(study: DesignStudy, spec: dn.DesignSpec, shown: dn.DesignSolution,
+                   sols: list[dn.DesignSolution]) -> StudyOutcome:
+    """The result of a design study from its kept solution ``shown`` (of ``spec``) and every
+    sail count's solution ``sols``: every figure of result.json and the tables is a function of
+    ``shown``'s x (``sailopt check`` calls this on a solution it rebuilt from the stored design
+    values); the solver records (status, stages, iterations, history, starts, duals) are
+    ``shown``'s and ``sols``'."""
+    rho = build.air_density_kg_m3(study.site)
     out = shown.outputs
     constraints = solution_constraints(shown, spec)
     design_of = shown.design(model_constants(study))

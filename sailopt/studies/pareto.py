@@ -9,7 +9,6 @@ same computations wherever they run, so the front is identical to the serial one
 
 from __future__ import annotations
 
-import json
 import math
 from functools import partial
 from pathlib import Path
@@ -23,8 +22,8 @@ from . import build
 from .design import model_constants, problem_inputs
 from .design_full_model import rest_check
 from .outcome import StudyOutcome
-from .points import Execution, run_points
-from .results import atomic_write_text, points_store, quantity, to_json_text, versions
+from .points import Execution, read_sealed, run_points, sealed_text
+from .results import ResultBundle, atomic_write_text, points_store, quantity, versions
 
 _KWH_J = 3.6e6
 
@@ -42,13 +41,13 @@ def _stored_points(folders: list[Path], n_sails: int, key: dict) -> list[FrontPo
                      if _point_file(f, n_sails, i).is_file()), None)
         if path is None:
             break
+        data = read_sealed(path)  # unreadable or its hash does not match: recomputed from here
+        if data is None or data.get("key") != key or not isinstance(data.get("point"), dict):
+            break
         try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, ValueError):
+            out.append(FrontPoint.from_dict(data["point"]))
+        except TypeError:
             break
-        if data.get("key") != key:
-            break
-        out.append(FrontPoint.from_dict(data["point"]))
     return out
 
 
@@ -65,10 +64,12 @@ def pareto_chain(payload: dict, base_dir: Path | None = None, store: Path | None
         if store is not None:
             i = len(done_and_new)
             atomic_write_text(_point_file(store, n, i),
-                              to_json_text({"key": key, "point": point.to_dict()}))
+                              sealed_text({"key": key, "point": point.to_dict()}))
         done_and_new.append(point)
 
-    done_and_new = list(done)
+    done_and_new = []
+    for point in done:  # reused points go into the new store too: the result keeps every point
+        keep(point)
     epsilon_chain(spec, site, limits, bounds, start, study.pareto.values(),
                   study.pareto.limit, study.pareto.warm_start, done, keep, study.n_starts)
     return {"points": [p.to_dict() for p in done_and_new]}
@@ -107,6 +108,15 @@ def run_pareto(study: ParetoStudy, base_dir: Path | None = None, quiet: bool = F
             res = pareto_chain({"study": study_json, "n_sails": n,
                                 "done": [p.to_dict() for p in done]}, base_dir, store)
             chains[n] = [FrontPoint.from_dict(d) for d in res["points"]]
+    return pareto_outcome(study, chains, reused)
+
+
+def pareto_outcome(study: ParetoStudy, chains: dict[int, list[FrontPoint]],
+                   reused: int = 0) -> StudyOutcome:
+    """The result of a Pareto study from its chains' points: every figure of result.json and
+    the tables is a function of the points (``sailopt check`` calls this on the points it
+    re-evaluated)."""
+    study_json = study.model_dump(mode="json")
     eps = study.pareto.values()
     front = front_of(chains, eps)
     labels = mark_front(front)
@@ -166,8 +176,6 @@ def run_pareto(study: ParetoStudy, base_dir: Path | None = None, quiet: bool = F
     b_header = ["epsilon", "n_sails", "label", "status", "return_status", "aep_kWh", "cost",
                 "peak_leg_force_N", "iterations", "warm",
                 *sorted(front[0].design)]
-    from .results import ResultBundle
-
     bundle = ResultBundle(result=result)
     bundle.add_table("front", b_header, rows)
     bundle.add_table("all_solves", ["epsilon", "n_sails", "status", "return_status", "aep_kWh",

@@ -4,7 +4,9 @@ what is missing and a run killed at any moment loses nothing and repeats nothing
 
 A point is a pure function of its JSON input (``fn(payload) -> dict``), so serial, resumed and
 distributed runs give identical results. Point files live in a hidden folder beside the result
-(``.<name>.points/``) while the study runs and are carried into ``<result>/points/`` with it."""
+(``.<name>.points/``) while the study runs and are carried into ``<result>/points/`` with it.
+Each point file carries the SHA-256 of its payload and result (:func:`sealed_text`); a point
+whose hash does not match is recomputed on ``--resume`` and fails ``sailopt check``."""
 
 from __future__ import annotations
 
@@ -56,12 +58,52 @@ def _progress(done: int, total: int, quiet: bool) -> None:
     sys.stderr.flush()
 
 
-def _load(path: Path, payload: dict) -> dict | None:
+def sha256_of(obj) -> str:
+    """SHA-256 of the canonical JSON of ``obj`` (sorted keys, no spaces, finite numbers)."""
+    text = json.dumps(obj, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def sealed_text(record: dict) -> str:
+    """A point file's text: ``record`` in its JSON form plus ``sha256``, the hash of that
+    form's canonical JSON (:func:`sha256_of`)."""
+    data = json.loads(to_json_text(record))
+    data.pop("sha256", None)
+    return to_json_text(data | {"sha256": sha256_of(data)})
+
+
+def unsealed(text: str) -> dict | None:
+    """The record of a point file's text, or None when it is not JSON, has no hash or its hash
+    does not match its contents (an edited point is never trusted)."""
     try:
-        stored = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return None  # a missing or unreadable point is simply recomputed
-    return stored["result"] if stored.get("payload") == payload else None
+        data = json.loads(text)
+    except ValueError:
+        return None
+    if not isinstance(data, dict):
+        return None
+    digest = data.pop("sha256", None)
+    try:
+        ok = isinstance(digest, str) and digest == sha256_of(data)
+    except ValueError:  # a non-finite number
+        return None
+    return data if ok else None
+
+
+def read_sealed(path: Path) -> dict | None:
+    """:func:`unsealed` of a regular file (a symlink, a folder or an unreadable file: None)."""
+    if path.is_symlink() or not path.is_file():
+        return None
+    try:
+        return unsealed(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError):
+        return None
+
+
+def _load(path: Path, payload: dict) -> dict | None:
+    stored = read_sealed(path)  # missing, unreadable or tampered: recomputed
+    if stored is None or stored.get("payload") != payload or "result" not in stored:
+        return None
+    return stored["result"]
 
 
 def _existing(out_dir: Path | None, key: str, payload: dict) -> dict | None:
@@ -107,7 +149,7 @@ def run_points(name: str, payloads: list[dict], fn: Callable[[dict], dict],
         results[i] = res
         if store is not None:
             atomic_write_text(store / f"{keys[i]}.json",
-                              to_json_text({"payload": payloads[i], "result": res}))
+                              sealed_text({"payload": payloads[i], "result": res}))
         done += 1
         _progress(done, len(payloads), ex.quiet)
 

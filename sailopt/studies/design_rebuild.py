@@ -1,0 +1,135 @@
+"""A design result's solution rebuilt from what result.json stores of the design (for
+``sailopt check``): the design values, the per-bin schedule (quasi-static) or the orbits (periodic:
+period, preload, node states, windage per interval; the variational matrix Ψ recomputed along each
+orbit), evaluated with the study's current NLP model. Every figure of the result is then rebuilt
+from this solution by the very code ``sailopt run`` uses (:func:`.design.design_outcome`).
+
+What is not a function of the design is a solver record and is carried over, not recomputed:
+IPOPT's status and stages, the iteration history, the starts, the other sail counts' ends and
+(periodic) the homotopy's quasi-static first stage."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..config.studies import DesignStudy
+from ..physics.station import Design
+from ..problems import design as dn
+from ..problems.design.layout import identity_nodes
+from .design import model_constants, problem_inputs
+
+SOLVER_RECORDS = ("solver", "starts", "sensitivities")
+"""Top-level keys of a design result that are solver records (not recomputed; see README)."""
+SOLVER_TABLES = ("convergence", "solver_stats")
+
+
+class RebuildError(ValueError):
+    """result.json does not hold what the rebuild needs (named in the message)."""
+
+
+def _f(value, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise RebuildError(f"{where} is not a finite number")
+    return float(value)
+
+
+def _spec(study: DesignStudy, n_sails: int):
+    inputs = problem_inputs(study)
+    found = [s for s in inputs.specs if s.n_sails == n_sails]
+    if not found:
+        raise RebuildError(f"design.n_sails = {n_sails} is not among the study's n_sails")
+    return found[0], inputs
+
+
+def rebuilt_x(study: DesignStudy, result: dict):
+    """(spec, inputs, physical x) of the stored design."""
+    design = result["design"]
+    n_sails = design["n_sails"]["value"]
+    if not isinstance(n_sails, int) or isinstance(n_sails, bool):
+        raise RebuildError("design.n_sails is not an integer")
+    spec, inputs = _spec(study, n_sails)
+    nlp = dn.design_nlp(spec)
+    layout = nlp.layout
+    values = Design.from_values(design, constants=model_constants(study)).to_values()
+    missing = [n for n in dn.DESIGN_NAMES if n not in values]
+    if missing:
+        raise RebuildError(f"design.{missing[0]} is missing")
+    x = layout.with_values(np.zeros(len(layout)), {n: _f(values[n], f"design.{n}")
+                                                   for n in dn.DESIGN_NAMES})
+    speeds = list(spec.bin_speeds_m_s)
+    if spec.periodic:
+        orbits = result["orbits"]
+        if not isinstance(orbits, list) or len(orbits) != len(speeds):
+            raise RebuildError(f"orbits: {len(speeds)} wind bins expected")
+        N, K = spec.n_intervals, spec.degree
+        n_nodes = N * (K + 1)
+        for j, o in enumerate(orbits):
+            tilt, rate, u = (np.array([_f(v, f"orbits[{j}].{k}") for v in o[k]])
+                             for k in ("tilt_rad", "tilt_rate_rad_s", "windage"))
+            if len(tilt) != n_nodes or len(rate) != n_nodes or len(u) != N:
+                raise RebuildError(f"orbits[{j}]: {n_nodes} nodes and {N} intervals expected")
+            block = np.concatenate([[_f(o["period_s"], f"orbits[{j}].period_s"),
+                                     _f(o["preload_m"], f"orbits[{j}].preload_m")],
+                                    np.column_stack([tilt, rate]).ravel(), u,
+                                    identity_nodes(n_nodes)])
+            x = layout.with_bin_block(x, j, block)
+        x = dn.fill_monodromy(nlp, x, inputs.site)
+    else:
+        schedule = design["schedule"]
+        if not isinstance(schedule, list) or len(schedule) != len(speeds):
+            raise RebuildError(f"design.schedule: {len(speeds)} wind bins expected")
+        beta = [math.radians(_f(b["amplitude_deg"], f"design.schedule[{j}].amplitude_deg"))
+                for j, b in enumerate(schedule)]
+        for name, vals in (("amplitude_rad", beta),
+                           ("windage", [_f(b["windage"], f"design.schedule[{j}].windage")
+                                        for j, b in enumerate(schedule)]),
+                           ("preload_m", [_f(b["preload_m"], f"design.schedule[{j}].preload_m")
+                                          for j, b in enumerate(schedule)])):
+            x = layout.with_bin_values(x, name, vals)
+    return spec, inputs, x
+
+
+def evaluated(spec, inputs, x, *, status: str, return_status: str) -> dn.DesignSolution:
+    """The model at x as a solution (rows with their bounds, outputs, objective)."""
+    nlp = dn.design_nlp(spec)
+    g, outs = nlp.evaluate(x, inputs.site)
+    lo, hi = nlp.row_bounds(inputs.limits)
+    rows = [(n, float(v), float(a), float(b), un) for n, v, a, b, un in zip(
+        nlp.row_names, g, lo * nlp.row_scale, hi * nlp.row_scale, nlp.row_units, strict=True)]
+    zeros_x, zeros_g = np.zeros(len(x)), np.zeros(len(g))
+    return dn.DesignSolution(status, return_status, 0, 0.0, dn.objective_of(spec, x, outs),
+                             np.asarray(x, dtype=float), list(nlp.x_names), zeros_x, zeros_g,
+                             np.asarray(x) / nlp.x_scale, rows, outs, n_sails=spec.n_sails)
+
+
+def rebuilt_solution(study: DesignStudy, result: dict):
+    """(spec, the kept solution, every sail count's solution) rebuilt from result.json: the
+    kept one evaluated at the stored design, the solver records carried over."""
+    spec, inputs, x = rebuilt_x(study, result)
+    solver = result["solver"]
+    rs = str(solver["status"])
+    sol = evaluated(spec, inputs, x, status=dn.status_of(rs), return_status=rs)
+    stages = [dict(st) | {"wall_time_s": 0.0} for st in solver["stages"]]
+    sol = sol.with_changes(stages=stages, starts=list(result.get("starts", [])),
+                           iterations=int(solver["iterations"]))
+    if spec.periodic:
+        qs = result["quasi_static"]
+        sol = sol.with_changes(quasi_static=sol.with_changes(
+            return_status=qs["status"], outputs={"aep_J": _f(qs["aep_J"], "quasi_static.aep_J"),
+                                                 "power_W": np.array(qs["power_per_bin_W"])}))
+    sols = []
+    for n, rec in sorted(result["kpis"]["by_n_sails"].items(), key=lambda t: int(t[0])):
+        if int(n) == spec.n_sails:
+            sols.append(sol)
+        else:
+            sols.append(sol.with_changes(n_sails=int(n), return_status=rec["status"],
+                                         objective_value=rec["objective"], stages=[]))
+    return spec, inputs, sol, sols
+
+
+def kkt_resolve(spec, inputs, sol: dn.DesignSolution) -> dn.DesignSolution:
+    """IPOPT from the rebuilt design (cold multipliers): at a KKT point of the current model it
+    stays put."""
+    return dn.design_nlp(spec).solve(inputs.site, inputs.limits, inputs.bounds, sol.x)

@@ -1,0 +1,144 @@
+"""The stored points of a result (``points/``) read for ``sailopt check``: every file must carry
+a matching SHA-256 (:func:`.points.sealed_text`); a Pareto result's points are re-evaluated with
+the current NLP model at their stored x, and the front is rebuilt from them by the code
+``sailopt run`` uses (:func:`.pareto.pareto_outcome`)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+
+from ..config.studies import ParetoStudy
+from ..problems import design as dn
+from ..problems.pareto import FrontPoint
+from .design import problem_inputs
+from .points import read_sealed
+from .recompute import Check, tree_differences
+
+_SERIAL = re.compile(r"pareto-n(\d+)-(\d{3})\.json")
+_FIGURES = ("aep_J", "cost", "peak_leg_force_N", "design", "bins", "planform_area_m2")
+
+
+def sealed_points(points_dir: Path) -> tuple[dict[str, dict], list[Check]]:
+    """Every point file of ``points_dir`` whose hash matches (name → record), and a failing
+    check for each one that does not, is not a regular file or is not a point file."""
+    records, checks = {}, []
+    for p in sorted(points_dir.iterdir()):
+        if p.name == ".sailopt-result":
+            continue
+        rec = read_sealed(p) if p.suffix == ".json" else None
+        if rec is None:
+            checks.append(Check(f"points/{p.name}: not a point file with a matching SHA-256 "
+                                "(edited, or written before points carried a hash)", 0.0, None,
+                                "-", False))
+        else:
+            records[p.name] = rec
+    checks.append(Check(f"points/: {len(records)} point files, each hash matches",
+                        float(len(checks)), 0.0, "bad files", not checks))
+    return records, checks
+
+
+def _chains_from_records(study: ParetoStudy, records: dict[str, dict]):
+    study_json = study.model_dump(mode="json")
+    chains: dict[int, dict[int, dict]] = {}
+    problems = []
+    for name, rec in records.items():
+        m = _SERIAL.fullmatch(name)
+        if m:
+            n, i = int(m.group(1)), int(m.group(2))
+            if rec.get("key") != {"study": study_json, "n_sails": n}:
+                problems.append(f"points/{name}: belongs to another study")
+            chains.setdefault(n, {})[i] = rec.get("point")
+        elif name.startswith("pareto-chain-"):
+            payload, res = rec.get("payload", {}), rec.get("result", {})
+            if payload.get("study") != study_json:
+                problems.append(f"points/{name}: belongs to another study")
+            n = int(payload.get("n_sails", -1))
+            for i, pt in enumerate(res.get("points", [])):
+                chains.setdefault(n, {})[i] = pt
+        else:
+            problems.append(f"points/{name}: not a point of a Pareto study")
+    return chains, problems
+
+
+def pareto_chains(study: ParetoStudy, records: dict[str, dict]):
+    """(chains of re-evaluated FrontPoints by n_sails, checks): each point's figures recomputed
+    at its stored x with the current model and compared with the stored ones; each converged
+    point's rows within their bounds at its ε and a KKT point (a warm IPOPT re-solve from its
+    x and multipliers keeps its objective to 1e-6)."""
+    raw, problems = _chains_from_records(study, records)
+    eps = study.pareto.values()
+    counts = sorted(set(study.n_sails))
+    for n in counts:
+        if sorted(raw.get(n, {})) != list(range(len(eps))):
+            problems.append(f"points: the chain of {n} sails has {len(raw.get(n, {}))} of "
+                            f"{len(eps)} points")
+    for n in set(raw) - set(counts):
+        problems.append(f"points: a chain of {n} sails, not among the study's n_sails")
+    checks = [Check(p, 0.0, None, "-", False) for p in problems]
+    if problems:
+        return None, checks
+    inputs = problem_inputs(study)
+    chains: dict[int, list[FrontPoint]] = {}
+    n_diff, n_kkt = 0, 0
+    for n in counts:
+        (spec,) = [s for s in inputs.specs if s.n_sails == n]
+        nlp = dn.design_nlp(spec)
+        chain = []
+        for i in range(len(eps)):
+            stored = FrontPoint.from_dict(raw[n][i])
+            fresh, sol = _re_evaluated(nlp, spec, inputs, study, stored)
+            where = f"points: {n} sails, point {i}"
+            diffs = tree_differences({k: getattr(fresh, k) for k in _FIGURES},
+                                     {k: getattr(stored, k) for k in _FIGURES}, where)
+            n_diff += len(diffs)
+            checks += [Check(d, 0.0, None, "-", False) for d in diffs[:6]]
+            if stored.ok:
+                checks += _point_holds(nlp, spec, inputs, study, stored, sol, where)
+                n_kkt += 1
+            chain.append(fresh)
+        chains[n] = chain
+    checks.append(Check(f"points: every figure recomputed at the stored x ({n_kkt} converged "
+                        "points re-solved)", float(n_diff), 0.0, "differences", not n_diff))
+    return chains, checks
+
+
+def _limits(inputs, study: ParetoStudy, eps: float) -> dict:
+    return dict(inputs.limits) | {study.pareto.limit: float(eps)}
+
+
+def _re_evaluated(nlp, spec, inputs, study, p: FrontPoint):
+    from .design_rebuild import evaluated
+
+    x = np.asarray(p.x, dtype=float)
+    if x.shape != (len(nlp.x_names),):
+        raise ValueError(f"a stored point of {p.n_sails} sails has {x.size} variables, the "
+                         f"model {len(nlp.x_names)}")
+    sol = evaluated(spec, inputs._replace(limits=_limits(inputs, study, p.epsilon)), x,
+                    status=p.status, return_status=p.return_status)
+    out = sol.outputs
+    fresh = FrontPoint(
+        p.epsilon, p.n_sails, p.status, p.return_status, float(out["aep_J"]), float(out["cost"]),
+        float(sol.value("leg_force_design_N")), p.iterations, p.warm, p.x, p.lam_x, p.lam_g,
+        {n: float(sol.value(n)) for n in dn.DESIGN_NAMES},
+        [[float(out["wind_at_sail_m_s"][j]), float(out["power_W"][j]),
+          float(out["drag_coefficient_max"][j])] for j in range(len(out["power_W"]))],
+        float(out["planform_area_m2"]))
+    return fresh, sol
+
+
+def _point_holds(nlp, spec, inputs, study, p: FrontPoint, sol, where: str) -> list[Check]:
+    bad = [name for (name, v, lo, hi, _), sc in zip(sol.rows, nlp.row_scale, strict=True)
+           if v < lo - 1e-6 * float(sc) or v > hi + 1e-6 * float(sc)]
+    checks = [Check(f"{where}: row {name} outside its bounds", 0.0, None, "-", False)
+              for name in bad[:3]]
+    again = nlp.solve(inputs.site, _limits(inputs, study, p.epsilon), inputs.bounds,
+                      np.asarray(p.x), np.asarray(p.lam_x), np.asarray(p.lam_g), warm=True)
+    err = abs(again.objective_value - sol.objective_value) / max(abs(sol.objective_value), 1e-12)
+    if not (again.ok and err <= 1e-6):
+        checks.append(Check(f"{where}: not a KKT point of the current model (warm re-solve "
+                            f"{again.return_status}, objective moved by {err:.3g})", err, 1e-6,
+                            "relative", False))
+    return checks
