@@ -107,6 +107,24 @@ def _cmd_check(args) -> int:
     return 0 if all(c.ok for c in checks) else 1
 
 
+def _cmd_verify(args) -> int:
+    from .studies.points import Execution
+    from .studies.verification import summary_lines, verify, write_report
+
+    if args.workers is not None and args.workers < 1:
+        raise StudyInputError("--workers must be at least 1", "--workers")
+    report = verify(args.result_dir, quick=args.quick, point=args.point,
+                    rate_limited=not args.no_rate_limit,
+                    execution=Execution(quiet=True, workers=args.workers))
+    print("\n".join(summary_lines(report)))
+    if args.out:
+        written = write_report(report, args.out)
+        print(f"written: {', '.join(str(p) for p in written)}")
+    for reason in report.verdict.reasons:
+        print(f"FAILED: {reason}", file=sys.stderr)
+    return 0 if report.holds else 1
+
+
 def _cmd_bench(args) -> int:
     from .bench import format_benchmarks, run_benchmarks, to_json
     from .studies.results import atomic_write_text
@@ -155,6 +173,18 @@ def build_parser() -> argparse.ArgumentParser:
     c = sub.add_parser("check", help="re-check a result independently (exit 0 only if all hold)")
     c.add_argument("result_dir", help="a result directory written by 'sailopt run'")
     c.set_defaults(func=_cmd_check)
+
+    vf = sub.add_parser("verify", help="run a design result in the consistent 3-D model and "
+                        "judge it (exit 0 holds, 1 does not hold, 2 not a design result)")
+    vf.add_argument("result_dir", help="a design or Pareto result directory")
+    vf.add_argument("--quick", action="store_true", help="steady runs only")
+    vf.add_argument("--out", help="write verification.json and verification_bins.csv here "
+                    "(never into the result folder)")
+    vf.add_argument("--point", type=int, help="a Pareto result's point index (default: chosen)")
+    vf.add_argument("--workers", type=int, help="run the runs on a local Dask cluster")
+    vf.add_argument("--no-rate-limit", action="store_true",
+                    help="apply the windage command at once (no actuator rate limit)")
+    vf.set_defaults(func=_cmd_verify)
 
     b = sub.add_parser("bench", help="run the benchmark suite and print/save JSON")
     b.add_argument("--json", help="also write the JSON report to this file")
