@@ -25,6 +25,17 @@ def benchmark(name: str):
     return deco
 
 
+@benchmark("verification_3d")
+def _bench_verification(quick: bool) -> dict:
+    from pathlib import Path
+
+    from .verification import bench_verification
+
+    shipped = Path(__file__).resolve().parents[2] / "results" / "seed_1kw_design"
+    return bench_verification(shipped, workers=None if quick else 2, quick=quick,
+                              bin_counts=(3, 6) if quick else (3, 6, 12, 23))
+
+
 @benchmark("simulation_real_time_factor")
 def _bench_simulation(quick: bool) -> dict:
     from .simulation import simulation_real_time_factor
