@@ -30,3 +30,46 @@ def test_a_thread_count_the_user_set_is_kept_and_recorded():
     got = _env_after_import(env)
     assert got["env"]["OPENBLAS_NUM_THREADS"] == "3"
     assert got["versions"]["openblas_num_threads"] == "3"
+
+
+# Another CPU, emulated on this one: glibc picks FMA/AVX2 variants of exp, log, sin, atan, pow …
+# by CPU (ifunc), so a CPU without them rounds the model's functions differently in the last
+# bits. GLIBC_TUNABLES switches those kernels off (ignored where glibc lacks them); measured
+# here, it changes CasADi's sin/cos/exp/log/atan/pow/tanh results, and it moved the coupled
+# orbit stage of the shipped periodic study from 64.09 to 69.26 kWh. Two BLAS/OpenMP threads
+# change the summation order of MUMPS too.
+OTHER_CPU = {"GLIBC_TUNABLES": "glibc.cpu.hwcaps=-AVX2,-FMA,-AVX",
+             "OPENBLAS_NUM_THREADS": "2", "OMP_NUM_THREADS": "2"}
+
+
+def _periodic_small_kept(tmp_path, env_extra: dict, tag: str) -> dict:
+    import yaml
+
+    from tests.test_design_periodic import SMALL_STUDY
+
+    study = dict(SMALL_STUDY, name=f"periodic_small_{tag}", n_starts=2)
+    path = tmp_path / f"{tag}.yaml"
+    path.write_text(yaml.safe_dump(study))
+    out = tmp_path / f"out_{tag}"
+    env = dict(os.environ, **env_extra)
+    proc = subprocess.run([sys.executable, "-m", "sailopt.cli", "run", str(path), "--out",
+                           str(out), "--quiet"], env=env, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    return json.loads((out / "result.json").read_text())
+
+
+def test_periodic_design_is_the_same_on_another_cpu(tmp_path):
+    """Rounding-level changes (other libm kernels, other thread counts) leave the kept
+    periodic design the same: objective to 1e-9 and every design value to 1e-6 relative. Before
+    the orbit stage was solved bin by bin, the shipped study's kept design moved from 80.14 to
+    74.49 kWh between two CPUs."""
+    import math
+
+    here = _periodic_small_kept(tmp_path, {}, "here")
+    other = _periodic_small_kept(tmp_path, OTHER_CPU, "other")
+    a, b = here["kpis"]["aep_J"], other["kpis"]["aep_J"]
+    assert math.isclose(a, b, rel_tol=1e-9), (a, b)
+    for name, q in here["design"].items():
+        if isinstance(q, dict) and "value" in q:
+            assert math.isclose(q["value"], other["design"][name]["value"], rel_tol=1e-6,
+                                abs_tol=1e-9), name

@@ -14,6 +14,7 @@ from .solution import (
     objective_of,
     require_converged,
     tighten_leg_rate_bound,
+    tighten_static_force_bound,
     trim_windage,
 )
 from .spec import (
@@ -53,5 +54,6 @@ __all__ = [
     "base_name", "best_over_sail_counts", "bin_parts", "build_expressions", "design_nlp",
     "fill_monodromy", "initial_guess", "keep_best_start", "objective_of", "periodic_start",
     "perturbed_designs", "qs_spec", "require_converged", "solve_design", "solve_start",
-    "start_designs", "status_of", "tighten_leg_rate_bound", "tilt_terms_of", "trim_windage",
+    "start_designs", "status_of", "tighten_leg_rate_bound", "tighten_static_force_bound",
+    "tilt_terms_of", "trim_windage",
 ]

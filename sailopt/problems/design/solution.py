@@ -128,6 +128,26 @@ def tighten_leg_rate_bound(nlp, sol: DesignSolution, site) -> DesignSolution:
     return replace(out, objective_value=objective_of(nlp.spec, out.x, out.outputs))
 
 
+def tighten_static_force_bound(nlp, sol: DesignSolution, site) -> DesignSolution:
+    """The solution with the static leg-force envelope F_qs (N) set to the largest static leg
+    force over the sampled poses, the least its rows allow. F_qs enters no objective, and every
+    other row only through the swing headroom F_des − F_qs, which lowering it widens: at an
+    optimum with F_qs above that force, lowering it keeps the point feasible and optimal, and
+    the reported F_qs no longer depends on where IPOPT stopped along that flat direction
+    (measured on the periodic study: 15,483 N natively, 15,479 N with another libm, at the
+    same optimum to 1e-9). ``nlp`` the solution's :class:`~.nlp.DesignNLP`."""
+    F_qs = sol.value("leg_force_static_N")
+    # rows ±f_i − F_qs ≤ 0: their largest value plus F_qs is the largest |f_i|
+    excess = [v for name, v, *_ in sol.rows if name.endswith(
+        ("force within static envelope (upper side)", "force within static envelope (lower side)"))]
+    tight = max(F_qs + max(excess), 0.0) if excess else F_qs
+    if tight >= F_qs:
+        return sol
+    out = _re_evaluated(nlp, sol, nlp.layout.with_values(sol.x, {"leg_force_static_N": tight}),
+                        site)
+    return replace(out, objective_value=objective_of(nlp.spec, out.x, out.outputs))
+
+
 def trim_windage(nlp, sol: DesignSolution, site) -> DesignSolution:
     """The solution with each u_j replaced by the windage that closes its energy balance
     exactly (the objective does not depend on u_j once the balance holds as an inequality) and

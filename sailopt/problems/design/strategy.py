@@ -5,6 +5,7 @@ over sail counts. Every helper returns a new array or solution; none edits one i
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
 from functools import partial
 
@@ -15,7 +16,13 @@ from sailopt.physics.tilt import breakdown_angle_rad
 from . import periodic as dp
 from .layout import bin_parts, with_monodromy
 from .nlp import DesignNLP, design_nlp, tilt_terms_of
-from .solution import DesignSolution, tighten_leg_rate_bound, trim_windage
+from .orbits import StageRecord, best_orbits
+from .solution import (
+    DesignSolution,
+    tighten_leg_rate_bound,
+    tighten_static_force_bound,
+    trim_windage,
+)
 from .spec import DESIGN_NAMES, OBJECTIVE_UNITS, DesignSpec, Site, qs_spec
 
 
@@ -162,12 +169,23 @@ def solve_start(spec: DesignSpec, site, limits: dict, bounds: dict, design: dict
     return end.with_changes(stages=_stage_rows(stages))
 
 
+SAME_OPTIMUM_REL = 1e-7
+"""Ends whose objectives differ by less than this (relative) count as one optimum."""
+
+
 def keep_best_start(spec: DesignSpec, ends: list[DesignSolution]) -> DesignSolution:
-    """The best converged end of a multi-start ("aep": largest, else smallest; the first start
-    when none converged), with every start listed in ``starts`` and every start's stages."""
+    """The best converged end of a multi-start ("aep": largest, else smallest; of the ends
+    within :data:`SAME_OPTIMUM_REL` of the best, the earliest; the first start when none
+    converged), with every start listed in ``starts`` and every start's stages."""
     good = [e for e in ends if e.ok]
     sign = 1.0 if spec.objective == "aep" else -1.0
-    final = max(good, key=lambda e: sign * e.objective_value) if good else ends[0]
+    final = ends[0]
+    if good:
+        # ends of one optimum differ in the last digits between CPUs: within the tolerance
+        # the earliest start is kept, so the kept design does not depend on rounding
+        top = max(sign * e.objective_value for e in good)
+        final = next(e for e in good
+                     if sign * e.objective_value >= top - SAME_OPTIMUM_REL * abs(top))
     stages = final.stages
     if len(ends) > 1:
         stages = [dict(row, stage=f"start {k + 1}: {row['stage']}")
@@ -190,7 +208,8 @@ def _solve_one(spec, site, limits, bounds, design0, stages, relax_force) -> Desi
         final = _solve_periodic(spec, site, limits, bounds, design0, stages)
         final = final.with_changes(quasi_static=stages[0][1])
         if final.ok:
-            final = tighten_leg_rate_bound(nlp, final, site)
+            final = tighten_static_force_bound(nlp, tighten_leg_rate_bound(nlp, final, site),
+                                               site)
         return final
     x0 = initial_guess(nlp, design0, site, bounds, limits)
     final = nlp.solve(site, limits, bounds, x0)
@@ -205,13 +224,15 @@ def _solve_one(spec, site, limits, bounds, design0, stages, relax_force) -> Desi
                               warm=True)
             stages.append(("warm start from the relaxed optimum", final))
     if final.ok:
-        final = tighten_leg_rate_bound(nlp, trim_windage(nlp, final, site), site)
+        final = tighten_static_force_bound(
+            nlp, tighten_leg_rate_bound(nlp, trim_windage(nlp, final, site), site), site)
     return final
 
 
 def _solve_periodic(spec, site, limits, bounds, design0, stages) -> DesignSolution:
     """The periodic model's homotopy: the quasi-static optimum; its cycles as orbits with the
-    design held; then the design freed, warm-started (a cold start from the study's start is
+    design held, first bin by bin from several start orbits (:func:`~.orbits.best_orbits`),
+    then all bins together; then the design freed, warm-started (a cold start from the study's start is
     the fallback when the quasi-static NLP fails)."""
     nlp = design_nlp(spec)
     qs = solve_design(qs_spec(spec), site, limits, bounds, design0)
@@ -222,6 +243,12 @@ def _solve_periodic(spec, site, limits, bounds, design0, stages) -> DesignSoluti
         stages.append(("cold start", final))
         return final
     x0 = periodic_start(nlp, qs, bounds, site)
+    t0 = time.perf_counter()
+    x0, ends = best_orbits(nlp, x0, site, limits, bounds)
+    stages.append(("orbits bin by bin, best of the start orbits", StageRecord(
+        "Solve_Succeeded" if all(any(e.ok for e in bin_ends) for bin_ends in ends)
+        else "Some_Bins_Not_Converged", sum(e.iterations for b in ends for e in b),
+        time.perf_counter() - t0)))
     held = dict(bounds) | {n: (float(v), float(v)) for n, v in
                            zip(DESIGN_NAMES, nlp.layout.design_part(x0), strict=True)}
     orbits = nlp.solve(site, limits, held, x0)
