@@ -13,19 +13,31 @@ from sailopt.studies.results import to_json_text
 
 ROOT = Path(__file__).resolve().parents[1]
 REL_TOL = 1e-6  # numbers may differ in the last bits between machines/BLAS builds
+ABS_TOL = {"seed_1kw_design_periodic": 1e-4}
+"""Absolute slack (SI units of each figure) where a study has weakly determined values: the
+periodic study's 1 m/s bin carries 0.04 % of the AEP, so its orbit's neutral tilt and preload
+are nearly flat directions of the NLP; measured between this CPU and an emulated other one
+(glibc's FMA/AVX kernels off, two threads), they differ by up to 6e-5 m and rad while the
+kept design agrees to 1e-7."""
+MACHINE_DEPENDENT = {"iterations", "total_iterations", "stages", "starts", "wall_time_s"}
+"""Records of the search, not figures of the answer: IPOPT's iteration counts and the ends of
+the starts that are not kept depend on rounding (another CPU's libm took a quasi-static stage
+61 instead of 67 iterations and one periodic start to 79.4 instead of 88.2 kWh, with the kept
+design the same)."""
 
 
-def _close(a, b, where=""):
+def _close(a, b, where="", abs_tol=1e-9):
     if isinstance(a, dict):
         assert set(a) == set(b), f"{where}: keys differ"
         for k in a:
-            _close(a[k], b[k], f"{where}.{k}")
+            if k not in MACHINE_DEPENDENT:
+                _close(a[k], b[k], f"{where}.{k}", abs_tol)
     elif isinstance(a, list):
         assert len(a) == len(b), f"{where}: lengths differ"
         for i, (x, y) in enumerate(zip(a, b, strict=True)):
-            _close(x, y, f"{where}[{i}]")
+            _close(x, y, f"{where}[{i}]", abs_tol)
     elif isinstance(a, float) or isinstance(b, float):
-        assert math.isclose(a, b, rel_tol=REL_TOL, abs_tol=1e-9), f"{where}: {a} != {b}"
+        assert math.isclose(a, b, rel_tol=REL_TOL, abs_tol=abs_tol), f"{where}: {a} != {b}"
     else:
         assert a == b, f"{where}: {a!r} != {b!r}"
 
@@ -44,4 +56,4 @@ def test_committed_result_is_reproduced_and_feasible(study_path):
     committed.pop("run", None)
     committed.pop("versions", None)
     fresh.pop("versions", None)
-    _close(fresh, committed, study.name)
+    _close(fresh, committed, study.name, ABS_TOL.get(study.name, 1e-9))

@@ -59,6 +59,14 @@ class DesignStart(Strict):
     leg_force_static_N: Positive = 1.0e4
     leg_rate_max_m_rad: Positive = 2.0
 
+    @model_validator(mode="after")
+    def _a_torus(self):
+        # the torus model (sail area, aspect ratio, breakdown angle) needs d < D
+        if self.inner_diameter_m >= self.outer_diameter_m:
+            raise ValueError(f"inner_diameter_m ({self.inner_diameter_m:g} m) must be below "
+                             f"outer_diameter_m ({self.outer_diameter_m:g} m)")
+        return self
+
 
 class DesignLimits(Strict):
     """Limits: leg length window (m), the cylinder's dead length (m), leg force rating (N),
@@ -195,6 +203,18 @@ class DesignStudyFields(Strict):
     start: DesignStart = DesignStart()
     limits: DesignLimits = DesignLimits()
     model: DesignModelConfig = DesignModelConfig()
+
+    @model_validator(mode="after")
+    def _starts_are_tori(self):
+        # the extra starts scale every value by a factor in [0.9, 1.1]: d·1.1 < D·0.9 keeps
+        # every one of them a torus
+        s = self.start
+        if self.n_starts > 1 and s.inner_diameter_m * 1.1 >= s.outer_diameter_m * 0.9:
+            raise ValueError(
+                f"start.inner_diameter_m ({s.inner_diameter_m:g} m) must be below 0.818 × "
+                f"start.outer_diameter_m ({s.outer_diameter_m:g} m) when n_starts > 1: the "
+                "extra starts scale each value by up to ±10 %")
+        return self
 
     @property
     def tilt_rad(self) -> float:
