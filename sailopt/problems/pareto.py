@@ -91,8 +91,7 @@ def epsilon_chain(spec: dn.DesignSpec, site, limits: dict, bounds: dict, design0
                             np.asarray(last.lam_g), warm=True)
             iters, used_warm = sol.iterations, True
             if sol.ok:
-                sol = dn.tighten_static_force_bound(nlp, dn.tighten_leg_rate_bound(
-                    nlp, dn.trim_windage(nlp, sol, site), site), site)
+                sol = dn.settle_flat_directions(nlp, dn.trim_windage(nlp, sol, site), site)
         if sol is None or not sol.ok:
             cold = dn.solve_design(spec, site, lim, bounds, design0, n_starts=n_starts)
             iters += sum(st["iterations"] for st in cold.stages)

@@ -13,6 +13,8 @@ from .solution import (
     DesignSolution,
     objective_of,
     require_converged,
+    settle_flat_directions,
+    tighten_design_force_bound,
     tighten_leg_rate_bound,
     tighten_static_force_bound,
     trim_windage,
@@ -54,6 +56,6 @@ __all__ = [
     "base_name", "best_over_sail_counts", "bin_parts", "build_expressions", "design_nlp",
     "fill_monodromy", "initial_guess", "keep_best_start", "objective_of", "periodic_start",
     "perturbed_designs", "qs_spec", "require_converged", "solve_design", "solve_start",
-    "start_designs", "status_of", "tighten_leg_rate_bound", "tighten_static_force_bound",
-    "tilt_terms_of", "trim_windage",
+    "start_designs", "status_of", "settle_flat_directions", "tighten_design_force_bound",
+    "tighten_leg_rate_bound", "tighten_static_force_bound", "tilt_terms_of", "trim_windage",
 ]

@@ -148,6 +148,31 @@ def tighten_static_force_bound(nlp, sol: DesignSolution, site) -> DesignSolution
     return replace(out, objective_value=objective_of(nlp.spec, out.x, out.outputs))
 
 
+def tighten_design_force_bound(nlp, sol: DesignSolution, site) -> DesignSolution:
+    """The solution with the legs' design force F_des (N) lowered to the least its rows allow:
+    every row that holds it (survival with the sail folded, static plus swing force) reads
+    ``… − F_des ≤ 0``, and the only other place it enters is the cost (leg energy F_des × stroke),
+    which lowering it reduces. Where the cost budget is not binding the AEP is flat in F_des and
+    the reported value depended on the start (198,603 against 198,634 N between two starts at
+    the same 95.536 kWh); where it binds, F_des is already at that least value. ``nlp`` the
+    solution's :class:`~.nlp.DesignNLP`."""
+    F_des = sol.value("leg_force_design_N")
+    excess = [v for name, v, *_ in sol.rows if "within design force" in name]
+    tight = max(F_des + max(excess), 0.0) if excess else F_des
+    if tight >= F_des:
+        return sol
+    out = _re_evaluated(nlp, sol, nlp.layout.with_values(sol.x, {"leg_force_design_N": tight}),
+                        site)
+    return replace(out, objective_value=objective_of(nlp.spec, out.x, out.outputs))
+
+
+def settle_flat_directions(nlp, sol: DesignSolution, site) -> DesignSolution:
+    """G, then F_qs, then F_des lowered to the least their rows allow (each a direction along
+    which the optimum is flat): the reported design no longer depends on where IPOPT stopped."""
+    sol = tighten_static_force_bound(nlp, tighten_leg_rate_bound(nlp, sol, site), site)
+    return tighten_design_force_bound(nlp, sol, site)
+
+
 def trim_windage(nlp, sol: DesignSolution, site) -> DesignSolution:
     """The solution with each u_j replaced by the windage that closes its energy balance
     exactly (the objective does not depend on u_j once the balance holds as an inequality) and

@@ -17,12 +17,7 @@ from . import periodic as dp
 from .layout import bin_parts, with_monodromy
 from .nlp import DesignNLP, design_nlp, tilt_terms_of
 from .orbits import StageRecord, best_orbits
-from .solution import (
-    DesignSolution,
-    tighten_leg_rate_bound,
-    tighten_static_force_bound,
-    trim_windage,
-)
+from .solution import DesignSolution, settle_flat_directions, trim_windage
 from .spec import DESIGN_NAMES, OBJECTIVE_UNITS, DesignSpec, Site, qs_spec
 
 
@@ -202,14 +197,13 @@ def _solve_one(spec, site, limits, bounds, design0, stages, relax_force) -> Desi
     from the start and, if IPOPT fails there, with the leg-force rating relaxed ×``relax_force``
     first and then the real problem warm-started from that optimum. A converged end has its
     flat directions settled (:func:`~.solution.trim_windage`,
-    :func:`~.solution.tighten_leg_rate_bound`)."""
+    :func:`~.solution.settle_flat_directions`)."""
     nlp = design_nlp(spec)
     if spec.periodic:
         final = _solve_periodic(spec, site, limits, bounds, design0, stages)
         final = final.with_changes(quasi_static=stages[0][1])
         if final.ok:
-            final = tighten_static_force_bound(nlp, tighten_leg_rate_bound(nlp, final, site),
-                                               site)
+            final = settle_flat_directions(nlp, final, site)
         return final
     x0 = initial_guess(nlp, design0, site, bounds, limits)
     final = nlp.solve(site, limits, bounds, x0)
@@ -224,8 +218,7 @@ def _solve_one(spec, site, limits, bounds, design0, stages, relax_force) -> Desi
                               warm=True)
             stages.append(("warm start from the relaxed optimum", final))
     if final.ok:
-        final = tighten_static_force_bound(
-            nlp, tighten_leg_rate_bound(nlp, trim_windage(nlp, final, site), site), site)
+        final = settle_flat_directions(nlp, trim_windage(nlp, final, site), site)
     return final
 
 
