@@ -119,9 +119,15 @@ def fill_monodromy(nlp: DesignNLP, x: np.ndarray, site) -> np.ndarray:
 
 def periodic_start(nlp: DesignNLP, qs: DesignSolution, bounds: dict, site) -> np.ndarray:
     """Physical x0 of the periodic NLP from a quasi-static optimum: its design, and per bin the
-    orbit of its cycle (:func:`~.periodic.bin_block_from_cycle`)."""
+    orbit of its cycle (:func:`~.periodic.bin_block_from_cycle`). The legs' design force starts
+    at its upper bound: the quasi-static optimum settles it to the least its own rows allow,
+    which leaves the orbits no headroom for swing forces the quasi-static cycle does not have
+    (measured: from the settled value the shipped study's best start ends at 79.43 kWh, from
+    the unsettled ≈ 198.6 kN at 88.21 kWh); the design-free stage lowers it where the cost asks."""
     spec, layout = nlp.spec, nlp.layout
-    x = layout.with_values(np.zeros(len(layout)), {n: qs.value(n) for n in DESIGN_NAMES})
+    values = {n: qs.value(n) for n in DESIGN_NAMES} | {
+        "leg_force_design_N": float(bounds["leg_force_design_N"][1])}
+    x = layout.with_values(np.zeros(len(layout)), values)
     period = float(np.clip(qs.outputs["period_s"], *bounds["period_s"]))
     beta, u, s = (qs.bin_values(n) for n in ("amplitude_rad", "windage", "preload_m"))
     for j in range(spec.n_bins):
