@@ -412,16 +412,20 @@ def _recompute_design(d: Path, result: dict, study):
     """The design rebuilt from its stored values, every figure rebuilt from it, and the
     optimum re-solved: a KKT point of the current model stays put (objective to 1e-6)."""
     from .design import design_outcome
-    from .design_rebuild import kkt_resolve, rebuilt_solution
+    from .design_rebuild import kkt_certificate, kkt_resolve, rebuilt_solution, solver_records
 
     spec, inputs, sol, sols = rebuilt_solution(study, result)
     fresh = design_outcome(study, spec, sol, sols)
-    checks = []
-    solver = result["solver"]
-    its = sum(int(st["iterations"]) for st in solver["stages"])
-    checks.append(Check("solver record: iterations equal the sum over its stages",
-                        float(solver["iterations"]), float(its), "-",
-                        solver["iterations"] == its))
+    checks = solver_records(d, result, spec, sol)
+    if spec.periodic:
+        checks.append(Check("sensitivities (periodic model): carried over, not recomputed", 0.0,
+                            None, "-", True, "README: The certificate"))
+    elif sol.ok:
+        checks += kkt_certificate(spec, inputs, sol.x, result["sensitivities"])[0]
+    else:
+        checks.append(Check("no sensitivities recorded for an unconverged solve",
+                            float(len(result["sensitivities"])), 0.0, "rows",
+                            not result["sensitivities"]))
     # the periodic model's re-solve took 195 s (17 iterations, 2 loaded cores): over the check's
     # budget; its optimum is certified by the re-simulated orbits and Floquet multipliers instead
     if sol.ok and not spec.periodic:

@@ -4,9 +4,12 @@ period, preload, node states, windage per interval; the variational matrix Ψ re
 orbit), evaluated with the study's current NLP model. Every figure of the result is then rebuilt
 from this solution by the very code ``sailopt run`` uses (:func:`.design.design_outcome`).
 
-What is not a function of the design is a solver record and is carried over, not recomputed:
-IPOPT's status and stages, the iteration history, the starts, the other sail counts' ends and
-(periodic) the homotopy's quasi-static first stage."""
+What is not a function of the design is a solver record: IPOPT's status and stages, the
+iteration history, the starts, the other sail counts' ends and (periodic) the homotopy's
+quasi-static first stage; they are carried over and checked against each other and the
+recomputed objective (:func:`solver_records`). The sensitivities (quasi-static) are certified
+as multipliers of the stored design by the KKT conditions, with no re-solve
+(:func:`kkt_certificate`)."""
 
 from __future__ import annotations
 
@@ -18,7 +21,10 @@ from ..config.studies import DesignStudy
 from ..physics.station import Design
 from ..problems import design as dn
 from ..problems.design.layout import identity_nodes
+from ..problems.design.strategy import SAME_OPTIMUM_REL
 from .design import model_constants, problem_inputs
+
+OBJECTIVE_UNIT = dn.OBJECTIVE_UNITS
 
 SOLVER_RECORDS = ("solver", "starts", "sensitivities")
 """Top-level keys of a design result that are solver records (not recomputed; see README)."""
@@ -133,3 +139,228 @@ def kkt_resolve(spec, inputs, sol: dn.DesignSolution) -> dn.DesignSolution:
     """IPOPT from the rebuilt design (cold multipliers): at a KKT point of the current model it
     stays put."""
     return dn.design_nlp(spec).solve(inputs.site, inputs.limits, inputs.bounds, sol.x)
+
+
+SENSITIVITY_REL_TOL = 1e-3
+"""Relative tolerance of a recorded sensitivity (a dual: less accurate than the primal figures;
+README "The certificate")."""
+SENSITIVITY_FLOOR = 1e-5
+"""Absolute floor of that tolerance, relative to the largest recorded sensitivity."""
+KKT_TOL = 1e-6
+"""Largest stationarity residual ‖∇f + Jᵀλ_g + λ_x‖∞ (scaled NLP) relative to max(1, ‖∇f‖∞)."""
+
+
+def _family(name: str, unit: str) -> str | None:
+    """The folded family a row's sensitivity is reported under (None: a dynamics row)."""
+    from . import design_orbits as do
+
+    folded = do.folded_sensitivities([{"constraint": name, "d_objective_d_limit": 1.0,
+                                       "unit": unit}])
+    return folded[0]["constraint"] if folded else None
+
+
+def kkt_certificate(spec, inputs, x, stored: list[dict] | None, limits: dict | None = None,
+                    where: str = "") -> tuple[list, dict]:
+    """The stored point x as a KKT point, with no re-solve: the multipliers of its active set
+    (rows and bounds within 1e-6 of a bound) solve ∇f + Jᵀλ_g + λ_x = 0 by least squares with
+    the sign each side requires (:func:`scipy.optimize.lsq_linear`); the residual is the
+    certificate of optimality. ``stored`` (the result's sensitivities, folded, largest first,
+    possibly cut to the first 40): the same least squares with every recorded family held to
+    its value (within :data:`SENSITIVITY_REL_TOL` and the floor) and every other family to at
+    most the smallest recorded magnitude (all of them when the list is not cut) must still
+    close — where the active rows are dependent (the windage trim leaves the energy balance and
+    the windage bound both active) the multipliers are not unique, and the record is certified
+    when it is *a* set of multipliers of the point. Returns (checks, the free solve's
+    multipliers and residual)."""
+    from scipy.optimize import lsq_linear
+
+    from .recompute import Check
+
+    nlp = dn.design_nlp(spec)
+    t = nlp.kkt_terms(x, inputs.site, limits or inputs.limits, inputs.bounds)
+    grad, J = t["grad"], t["jac"]
+    rows = np.flatnonzero(t["g_lower"] | t["g_upper"])
+    bnds = np.flatnonzero(t["x_lower"] | t["x_upper"])
+    A = np.hstack([J[rows].T.toarray(), np.eye(len(grad))[:, bnds]])
+    # λ ≤ 0 at a lower bound, ≥ 0 at an upper one, either sign at an equality
+    lo = np.concatenate([np.where(t["g_lower"][rows], -np.inf, 0.0),
+                         np.where(t["x_lower"][bnds], -np.inf, 0.0)])
+    hi = np.concatenate([np.where(t["g_upper"][rows], np.inf, 0.0),
+                         np.where(t["x_upper"][bnds], np.inf, 0.0)])
+    scale = max(1.0, float(np.abs(grad).max()))
+    tol = KKT_TOL * scale
+    free = lsq_linear(A, -grad, bounds=(lo, hi), lsmr_tol="auto", tol=1e-14) if A.size else None
+    lam = free.x if free is not None else np.zeros(0)
+    residual = float(np.abs(grad + A @ lam).max()) if A.size else float(np.abs(grad).max())
+    tag = f"{where}: " if where else ""
+    checks = [Check(f"{tag}KKT point without a re-solve: stationarity residual of the active "
+                    f"set's multipliers ({len(rows)} rows, {len(bnds)} bounds, signs held)",
+                    residual / scale, KKT_TOL, "relative to max(1, ‖∇f‖∞)", residual <= tol)]
+    info = {"residual": residual / scale, "rows": rows, "bounds": bnds, "lam": lam}
+    if stored is None:
+        return checks, info
+    f_rows, f_vars = nlp.sensitivity_factors()
+    factor = np.concatenate([f_rows[rows], f_vars[bnds]])
+    names = [_family(nlp.row_names[i], f"{OBJECTIVE_UNIT[spec.objective]} per "
+                     f"{nlp.row_units[i]}") for i in rows]
+    names += [_family(f"bound: {nlp.x_names[i]} ({'lower' if t['x_lower'][i] else 'upper'})",
+                      "") for i in bnds]
+    recorded = {s["constraint"]: float(s["d_objective_d_limit"]) for s in stored}
+    biggest = max((abs(v) for v in recorded.values()), default=0.0)
+    floor = SENSITIVITY_FLOOR * biggest
+    cut = min((abs(v) for v in recorded.values()), default=0.0) if len(stored) >= 40 else 0.0
+    families = sorted({n for n in names if n is not None})
+    unknown = sorted(set(recorded) - set(families))
+    checks += [Check(f"{tag}sensitivity of {n}: recorded {recorded[n]:.6g}, but the row is "
+                     "not active at the stored design (its dual is 0)", 0.0, None, "-", False)
+               for n in unknown[:12]]
+    # held values as weighted rows; the others bounded per multiplier
+    lo2, hi2 = lo.copy(), hi.copy()
+    extra, rhs, sig = [], [], []
+    for n in families:
+        members = np.array([k for k, m in enumerate(names) if m == n])
+        if n in recorded:
+            s = recorded[n]
+            sigma = SENSITIVITY_REL_TOL * abs(s) + floor
+            row = np.zeros(len(names))
+            row[members] = factor[members] / sigma
+            extra.append(row)
+            rhs.append(s / sigma)
+            sig.append(n)
+        else:
+            bound = (cut + floor) / np.abs(factor[members])
+            lo2[members] = np.maximum(lo2[members], -bound)
+            hi2[members] = np.minimum(hi2[members], bound)
+    if A.size:
+        A2 = np.vstack([A / tol, *extra]) if extra else A / tol
+        b2 = np.concatenate([-grad / tol, rhs])
+        held = lsq_linear(A2, b2, bounds=(lo2, hi2), tol=1e-14).x
+        stat = float(np.abs(grad + A @ held).max()) / scale
+        miss = [(abs(float(r @ held) - b), n) for r, b, n in zip(extra, rhs, sig, strict=True)]
+    else:
+        stat, miss = float(np.abs(grad).max()) / scale, [(abs(b), n) for b, n in zip(
+            rhs, sig, strict=True)]
+    worst = max(miss, default=(0.0, "-"))
+    ok = stat <= 1.5 * max(KKT_TOL, info["residual"]) and worst[0] <= 1.0
+    checks.append(Check(
+        f"{tag}recorded sensitivities are multipliers of the stored design ({len(recorded)} "
+        f"recorded, within {SENSITIVITY_REL_TOL:g} relative + {SENSITIVITY_FLOOR:g} of the "
+        "largest; the others at most the smallest recorded)", worst[0], 1.0,
+        "tolerances", ok, f"worst: {worst[1]}; stationarity {stat:.3g}"))
+    return checks, info
+
+
+def _stage_start(stage: str) -> int | None:
+    """The start a stage row belongs to ("start k: …"), None for a single-start solve."""
+    head = stage.split(":", 1)[0]
+    return int(head[6:]) if head.startswith("start ") and head[6:].isdigit() else None
+
+
+def solver_records(d, result: dict, spec, sol) -> list:
+    """The solver records of a design result (records of the search, not figures of the
+    design: they cannot be recomputed without re-running it, README "Reproducibility") checked
+    against each other and against what the certificate recomputes: the iteration total is the
+    sum over the stages; ``solver.status`` is the kept start's last stage's, and success for a
+    feasible result; every start's status is its last stage's, with an objective exactly when
+    it succeeded; the kept start is the one the multi-start rule keeps and its objective is the
+    recomputed objective; the kept sail count is the best converged one; ``solver_stats.csv``
+    holds ``solver.stages`` row for row (and one row set per sail count); ``convergence.csv``
+    is the kept start's last stage's history: iterations 0 … n for the n of that stage, its
+    last objective the recomputed objective."""
+    from .recompute import REL_TOL, Check, _close, parse_csv
+
+    solver, starts = result["solver"], result.get("starts", [])
+    stages = solver["stages"]
+    bad: list[str] = []
+    its = sum(int(st["iterations"]) for st in stages)
+    if solver["iterations"] != its:
+        bad.append(f"solver.iterations {solver['iterations']} is not the sum over its stages "
+                   f"({its})")
+    feasible = result.get("status") == "feasible"
+    if feasible and solver["status"] not in dn.SUCCESS:
+        bad.append(f"solver.status {solver['status']!r} for a feasible result")
+    kept = [s for s in starts if s.get("kept") is True]
+    if len(kept) != 1:
+        bad.append(f"starts: {len(kept)} kept starts")
+    last: dict[int | None, dict] = {}
+    for st in stages:
+        last[_stage_start(str(st["stage"]))] = st
+    multi = len(starts) > 1
+    for s in starts:
+        end = last.get(s["start"] if multi else None)
+        if end is None:
+            bad.append(f"starts: start {s['start']} has no stage in solver.stages")
+            continue
+        if s["status"] != end["status"]:
+            bad.append(f"starts: start {s['start']} status {s['status']!r}, its last stage "
+                       f"{end['status']!r}")
+        if (s["status"] in dn.SUCCESS) != (s["objective"] is not None):
+            bad.append(f"starts: start {s['start']} objective {s['objective']!r} with status "
+                       f"{s['status']!r}")
+    good = [s for s in starts if s["status"] in dn.SUCCESS and s["objective"] is not None]
+    if kept and good:
+        sign = 1.0 if spec.objective == "aep" else -1.0
+        top = max(sign * s["objective"] for s in good)
+        rule = next(s for s in good if sign * s["objective"] >= top - SAME_OPTIMUM_REL * abs(top))
+        if rule["start"] != kept[0]["start"]:
+            bad.append(f"starts: start {kept[0]['start']} kept, the multi-start rule keeps "
+                       f"start {rule['start']}")
+        if not _close(float(kept[0]["objective"]), sol.objective_value):
+            bad.append(f"starts: kept objective {kept[0]['objective']!r}, recomputed "
+                       f"{sol.objective_value!r}")
+        end = last.get(kept[0]["start"] if multi else None)
+        if end is not None and end["status"] != solver["status"]:
+            bad.append(f"solver.status {solver['status']!r}, the kept start's last stage "
+                       f"{end['status']!r}")
+    by_n = result["kpis"]["by_n_sails"]
+    conv = [(v["objective"], int(n)) for n, v in by_n.items() if v["status"] in dn.SUCCESS]
+    if conv and sol.ok:
+        best = (max if spec.objective == "aep" else min)(conv)[1]
+        if best != spec.n_sails:
+            bad.append(f"kpis.by_n_sails: {best} sails is better than the kept {spec.n_sails}")
+    # solver_stats.csv: written from every sail count's stages; the kept count's are solver.stages
+    header, rows = _table(d, "solver_stats", parse_csv)
+    if header != ["n_sails", "stage", "status", "iterations", "wall_time_s"]:
+        bad.append(f"solver_stats.csv: header {header!r}")
+    else:
+        mine = [r for r in rows if r[0] == float(spec.n_sails)]
+        want = [[float(spec.n_sails), str(st["stage"]), str(st["status"]),
+                 float(st["iterations"])] for st in stages]
+        if [r[:4] for r in mine] != want:
+            bad.append(f"solver_stats.csv: the {spec.n_sails}-sail rows are not solver.stages")
+        if sorted({int(r[0]) for r in rows}) != sorted(int(n) for n in by_n):
+            bad.append("solver_stats.csv: sail counts other than kpis.by_n_sails'")
+        for i, r in enumerate(rows):
+            if len(r) != 5 or not isinstance(r[4], float) or not math.isfinite(r[4]) \
+                    or r[4] < 0 or not isinstance(r[3], float) or r[3] != int(r[3]):
+                bad.append(f"solver_stats.csv: row {i + 1} is not a stage record")
+                break
+    header, rows = _table(d, "convergence", parse_csv)
+    end = last.get(kept[0]["start"] if multi and kept else None) if stages else None
+    if header != ["iteration", "objective_scaled", "primal_infeasibility", "dual_infeasibility"]:
+        bad.append(f"convergence.csv: header {header!r}")
+    elif end is not None:
+        n = int(end["iterations"])
+        if [r[0] for r in rows] != [float(i) for i in range(n + 1)]:
+            bad.append(f"convergence.csv: {len(rows)} rows, not iterations 0 … {n} of the kept "
+                       "start's last stage")
+        elif any(not (isinstance(c, float) and math.isfinite(c)) for r in rows for c in r):
+            bad.append("convergence.csv: a cell is not a finite number")
+        elif sol.ok:
+            f_last = rows[-1][1] * dn.design_nlp(spec).objective_scale
+            if abs(f_last - sol.objective_value) > 1e-6 * abs(sol.objective_value):
+                bad.append(f"convergence.csv: last objective {f_last:.10g}, recomputed "
+                           f"{sol.objective_value:.10g}")
+    checks = [Check(f"solver record: {b}", 0.0, None, "-", False) for b in bad[:12]]
+    checks.append(Check("solver records consistent with each other, with solver_stats.csv, "
+                        "convergence.csv and the recomputed objective", float(len(bad)), 0.0,
+                        "differences", not bad, f"relative tolerance {REL_TOL:g}"))
+    return checks
+
+
+def _table(d, name: str, parse_csv):
+    path = d / f"{name}.csv"
+    try:
+        return parse_csv(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError):
+        return None, []

@@ -257,7 +257,7 @@ class DesignNLP:
         self.model = ca.Function("design_model", [xs, p],
                                  [g_phys, *[outputs[n] for n in names]])
         self._options = ipopt_options or {}
-        self._solvers: dict[bool, ca.Function] = {}
+        self._solvers: dict = {}  # IPOPT by warm (bool); "kkt": the KKT derivatives
 
     def ipopt_options(self, warm: bool) -> dict:
         """IPOPT's options: exact Hessian, the adaptive barrier without its fall-back to
@@ -365,6 +365,52 @@ class DesignNLP:
         return DesignSolution(status, rs, iters, wall, objective_of(self.spec, x, outs), x,
                               list(self.x_names), lam_x, lam_g, xs, rows, outs, sens,
                               n_sails=self.spec.n_sails, history=history)
+
+    def sensitivities(self, lam_x, lam_g, tol=1e-8) -> list[dict]:
+        """The sensitivities of a solve's multipliers (λ_x, λ_g, CasADi's signs), as
+        :meth:`solve` reports them: d(objective)/d(limit) per row or bound whose |λ| > ``tol``,
+        largest magnitude first."""
+        return self._sensitivities(lam_x, lam_g, None, None, None, tol)
+
+    def _kkt_function(self) -> ca.Function:
+        if "kkt" not in self._solvers:
+            xs, p = self.nlp["x"], self.nlp["p"]
+            f, g = self.nlp["f"], self.nlp["g"]
+            self._solvers["kkt"] = ca.Function("design_kkt", [xs, p],
+                                               [ca.gradient(f, xs), g, ca.jacobian(g, xs)])
+        return self._solvers["kkt"]
+
+    def kkt_terms(self, x_phys, site, limits: dict, bounds: dict,
+                  active_tol: float = 1e-6) -> dict:
+        """What the KKT conditions ∇f + Jᵀλ_g + λ_x = 0 (scaled NLP, CasADi's signs: λ ≥ 0 at
+        an upper bound, ≤ 0 at a lower one, 0 off the active set) need at ``x_phys``, with no
+        solve: ``grad`` (∇f), ``jac`` (J, scipy CSC), ``g`` and ``x`` (scaled), and the active
+        sets as masks, ``g_lower``/``g_upper``/``x_lower``/``x_upper``: rows and bounds within
+        ``active_tol`` (scaled, relative above 1) of the bound (both for an equality or a fixed
+        variable)."""
+        import scipy.sparse as sp
+
+        xs = np.asarray(x_phys, dtype=float) / self.x_scale
+        grad, g, jac = self._kkt_function()(xs, Site.of(site).vector())
+        grad, g = bk.to_numpy(grad).ravel(), bk.to_numpy(g).ravel()
+        colind, row = jac.sparsity().get_ccs()
+        J = sp.csc_matrix((np.array(jac.nonzeros()), np.array(row), np.array(colind)),
+                          shape=jac.shape)
+        lbg, ubg = self.row_bounds(limits)
+        lbx, ubx = (b / self.x_scale for b in self.x_bounds(bounds))
+
+        def near(v, b):
+            return np.isfinite(b) & (np.abs(v - b) <= active_tol * np.maximum(1.0, np.abs(b)))
+
+        return {"grad": grad, "jac": J, "g": g, "x": xs, "g_lower": near(g, lbg),
+                "g_upper": near(g, ubg), "x_lower": near(xs, lbx), "x_upper": near(xs, ubx)}
+
+    def sensitivity_factors(self) -> tuple[np.ndarray, np.ndarray]:
+        """(per row, per variable) the factor that turns a multiplier into its sensitivity
+        (:meth:`sensitivities`: d objective / d limit = factor × λ)."""
+        f_ref = abs(self.objective_scale)
+        sign = -1.0 if self.objective_scale < 0 else 1.0
+        return -sign * f_ref / self.row_scale, -sign * f_ref / self.x_scale
 
     def _sensitivities(self, lam_x, lam_g, lbx, ubx, xs, tol=1e-8) -> list[dict]:
         """d(objective)/d(limit) = −λ·f_ref/scale in the objective's units per limit unit

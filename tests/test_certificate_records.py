@@ -1,0 +1,135 @@
+"""`sailopt check` on a design result's duals and solver records (issue 16, item 2): the
+sensitivities are certified as multipliers of the stored design (KKT stationarity solved with
+the signs each side requires, no re-solve), and the solver records (solver block, starts,
+solver_stats.csv, convergence.csv) are checked against each other and against the recomputed
+objective, so a hand edit of any of them fails."""
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from sailopt.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def design_dir(tmp_path_factory):
+    """A quasi-static design result written by the current code."""
+    out = tmp_path_factory.mktemp("design") / "seed_1kw_design"
+    assert main(["run", str(ROOT / "studies" / "seed_1kw_design.yaml"), "--out", str(out),
+                 "--quiet"]) == 0
+    return out
+
+
+def _check(d, capsys) -> tuple[int, str]:
+    capsys.readouterr()
+    rc = main(["check", str(d)])
+    cap = capsys.readouterr()
+    assert "Traceback" not in cap.out + cap.err
+    return rc, cap.out
+
+
+def _copy(src: Path, tmp_path: Path) -> Path:
+    dst = tmp_path / src.name
+    shutil.copytree(src, dst)
+    return dst
+
+
+def _edit(d: Path, fn) -> None:
+    path = d / "result.json"
+    r = json.loads(path.read_text())
+    fn(r)
+    path.write_text(json.dumps(r))
+
+
+def test_genuine_design_passes_with_kkt_and_records(design_dir, tmp_path, capsys):
+    rc, out = _check(_copy(design_dir, tmp_path), capsys)
+    assert rc == 0, [ln for ln in out.splitlines() if "FAIL" in ln]
+    assert "ok   KKT point without a re-solve" in out
+    assert "ok   recorded sensitivities are multipliers" in out
+    assert "ok   solver records consistent" in out
+
+
+def test_a_determined_sensitivity_edited_by_one_percent_fails(design_dir, tmp_path, capsys):
+    d = _copy(design_dir, tmp_path)
+
+    def edit(r):
+        s = r["sensitivities"][0]  # the largest: its dual is determined at the stored design
+        s["d_objective_d_limit"] *= 1.01
+    _edit(d, edit)
+    rc, out = _check(d, capsys)
+    assert rc == 1 and "FAIL recorded sensitivities are multipliers" in out
+
+
+def test_a_sensitivity_of_an_inactive_row_fails(design_dir, tmp_path, capsys):
+    d = _copy(design_dir, tmp_path)
+    _edit(d, lambda r: r["sensitivities"].append(
+        {"constraint": "moving mass within limit", "d_objective_d_limit": 1e6,
+         "unit": "J per kg"}))
+    rc, out = _check(d, capsys)
+    assert rc == 1 and "sensitivity of moving mass within limit" in out \
+        and "not active at the stored design" in out
+
+
+def test_a_recorded_sensitivity_removed_fails(design_dir, tmp_path, capsys):
+    d = _copy(design_dir, tmp_path)
+    _edit(d, lambda r: r["sensitivities"].pop(1))
+    rc, out = _check(d, capsys)
+    assert rc == 1 and "FAIL recorded sensitivities are multipliers" in out
+
+
+def test_solver_stats_cell_edited_fails(design_dir, tmp_path, capsys):
+    d = _copy(design_dir, tmp_path)
+    path = d / "solver_stats.csv"
+    lines = path.read_text().splitlines()
+    n_kept = json.loads((d / "result.json").read_text())["design"]["n_sails"]["value"]
+    i = next(k for k, ln in enumerate(lines) if ln.startswith(f"{n_kept},"))
+    cells = lines[i].split(",")
+    cells[-2] = str(int(cells[-2]) + 1)  # one more iteration
+    lines[i] = ",".join(cells)
+    path.write_text("\n".join(lines) + "\n")
+    rc, out = _check(d, capsys)
+    assert rc == 1 and "solver_stats.csv: the 2-sail rows are not solver.stages" in out
+
+
+def test_convergence_row_removed_fails(design_dir, tmp_path, capsys):
+    d = _copy(design_dir, tmp_path)
+    path = d / "convergence.csv"
+    lines = path.read_text().splitlines()
+    del lines[5]
+    path.write_text("\n".join(lines) + "\n")
+    rc, out = _check(d, capsys)
+    assert rc == 1 and "convergence.csv:" in out and "rows, not iterations 0" in out
+
+
+def test_convergence_last_objective_edited_fails(design_dir, tmp_path, capsys):
+    d = _copy(design_dir, tmp_path)
+    path = d / "convergence.csv"
+    lines = path.read_text().splitlines()
+    cells = lines[-1].split(",")
+    cells[1] = str(1.01 * float(cells[1]))
+    lines[-1] = ",".join(cells)
+    path.write_text("\n".join(lines) + "\n")
+    rc, out = _check(d, capsys)
+    assert rc == 1 and "convergence.csv: last objective" in out
+
+
+@pytest.mark.parametrize("edit, text", [
+    (lambda r: r["solver"].__setitem__("iterations", r["solver"]["iterations"] + 1),
+     "solver.iterations"),
+    (lambda r: r["solver"]["stages"][0].__setitem__("status", "Maximum_Iterations_Exceeded"),
+     "solver_stats.csv: the 2-sail rows are not solver.stages"),
+    (lambda r: [s.__setitem__("objective", s["objective"] * 1.01) for s in r["starts"]
+                if s["kept"]], "starts: kept objective"),
+    (lambda r: [s.__setitem__("kept", not s["kept"]) for s in r["starts"][:2]],
+     "starts:"),
+])
+def test_solver_record_edits_fail(design_dir, tmp_path, capsys, edit, text):
+    d = _copy(design_dir, tmp_path)
+    _edit(d, edit)
+    rc, out = _check(d, capsys)
+    assert rc == 1 and f"FAIL solver record: {text}" in out, [
+        ln for ln in out.splitlines() if "FAIL" in ln]
