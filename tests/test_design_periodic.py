@@ -351,7 +351,7 @@ def test_multistart_keeps_the_best_converged_end_and_reports_every_start(monkeyp
         return sol
 
     monkeypatch.setattr(strategy, "_solve_periodic", fake)
-    monkeypatch.setattr(strategy, "tighten_leg_rate_bound", lambda nlp, sol, site: sol)
+    monkeypatch.setattr(strategy, "settle_flat_directions", lambda nlp, sol, site: sol)
     monkeypatch.setattr(strategy, "design_nlp", lambda spec: None)
     spec = dn.DesignSpec(n_sails=1, bin_speeds_m_s=(4.0, 8.0), tilt_limit_rad=0.17,
                          power_model="periodic")
@@ -364,3 +364,23 @@ def test_multistart_keeps_the_best_converged_end_and_reports_every_start(monkeyp
     assert len(final.stages) == 6 and final.stages[0]["stage"].startswith("start 1: ")
     with pytest.raises(ValueError, match="n_starts"):
         dn.solve_design(spec, [1.2] * 6, {}, {}, design0, n_starts=0)
+
+
+def test_multistart_keeps_the_earliest_of_ends_at_one_optimum(monkeypatch):
+    """Ends within SAME_OPTIMUM_REL of the best are one optimum reached twice: the earliest start
+    is kept, so a last-digit difference between them (another CPU) does not pick another
+    start's design; a clearly better later end still wins."""
+    from sailopt.problems import design as dn
+    from sailopt.problems.design import strategy
+
+    def keep(values):
+        ends = [dn.DesignSolution("optimal", "Solve_Succeeded", 1, 0.1, v, np.zeros(1), ["x"],
+                                  np.zeros(1), np.zeros(0), np.zeros(1), [], {})
+                for v in values]
+        spec = dn.DesignSpec(n_sails=1, bin_speeds_m_s=(4.0, 8.0), tilt_limit_rad=0.17)
+        return [s["kept"] for s in strategy.keep_best_start(spec, ends).starts]
+
+    tiny = 0.5 * strategy.SAME_OPTIMUM_REL
+    assert keep([1.0, 1.0 + tiny, 0.5]) == [True, False, False]
+    assert keep([1.0 - tiny, 1.0, 0.5]) == [True, False, False]
+    assert keep([1.0, 1.0 + 4 * strategy.SAME_OPTIMUM_REL]) == [False, True]
