@@ -17,7 +17,7 @@ site:
   iec_class: IV                     # V_ref 30 m/s, V_e50 = 42 m/s (IEC 61400-2)
 objective: aep
 power_model: periodic
-n_starts: 5                         # the periodic NLP is non-convex: five homotopies, best kept
+n_starts: 3                         # the periodic NLP is non-convex: three homotopies, best kept
 periodic: {n_intervals: 16, degree: 3, period_min_s: 1.0, period_max_s: 12.0,
            tilt_rate_max_rad_s: 20.0}
 n_sails: [2]                        # the quasi-static study finds 2 best; one NLP per count
