@@ -136,16 +136,9 @@ def tighten_static_force_bound(nlp, sol: DesignSolution, site) -> DesignSolution
     the reported F_qs no longer depends on where IPOPT stopped along that flat direction
     (measured on the periodic study: 15,483 N natively, 15,479 N with another libm, at the
     same optimum to 1e-9). ``nlp`` the solution's :class:`~.nlp.DesignNLP`."""
-    F_qs = sol.value("leg_force_static_N")
     # rows ±f_i − F_qs ≤ 0: their largest value plus F_qs is the largest |f_i|
-    excess = [v for name, v, *_ in sol.rows if name.endswith(
-        ("force within static envelope (upper side)", "force within static envelope (lower side)"))]
-    tight = max(F_qs + max(excess), 0.0) if excess else F_qs
-    if tight >= F_qs:
-        return sol
-    out = _re_evaluated(nlp, sol, nlp.layout.with_values(sol.x, {"leg_force_static_N": tight}),
-                        site)
-    return replace(out, objective_value=objective_of(nlp.spec, out.x, out.outputs))
+    return _lowered_to_rows(nlp, sol, site, "leg_force_static_N", lambda name: name.endswith(
+        ("force within static envelope (upper side)", "force within static envelope (lower side)")))
 
 
 def tighten_design_force_bound(nlp, sol: DesignSolution, site) -> DesignSolution:
@@ -156,13 +149,19 @@ def tighten_design_force_bound(nlp, sol: DesignSolution, site) -> DesignSolution
     the reported value depended on the start (198,603 against 198,634 N between two starts at
     the same 95.536 kWh); where it binds, F_des is already at that least value. ``nlp`` the
     solution's :class:`~.nlp.DesignNLP`."""
-    F_des = sol.value("leg_force_design_N")
-    excess = [v for name, v, *_ in sol.rows if "within design force" in name]
-    tight = max(F_des + max(excess), 0.0) if excess else F_des
-    if tight >= F_des:
+    return _lowered_to_rows(nlp, sol, site, "leg_force_design_N",
+                            lambda name: "within design force" in name)
+
+
+def _lowered_to_rows(nlp, sol: DesignSolution, site, variable: str, holds) -> DesignSolution:
+    """``variable`` lowered to the least the rows ``holds(name)`` select allow, each of them
+    ``… − variable ≤ 0`` (so their largest value plus the variable is that least value)."""
+    value = sol.value(variable)
+    excess = [v for name, v, *_ in sol.rows if holds(name)]
+    tight = max(value + max(excess), 0.0) if excess else value
+    if tight >= value:
         return sol
-    out = _re_evaluated(nlp, sol, nlp.layout.with_values(sol.x, {"leg_force_design_N": tight}),
-                        site)
+    out = _re_evaluated(nlp, sol, nlp.layout.with_values(sol.x, {variable: tight}), site)
     return replace(out, objective_value=objective_of(nlp.spec, out.x, out.outputs))
 
 
