@@ -5,12 +5,13 @@ solver_stats.csv, convergence.csv) are checked against each other and against th
 objective, so a hand edit of any of them fails."""
 
 import json
-import shutil
 from pathlib import Path
 
 import pytest
 
 from sailopt.cli import main
+from tests.result_copies import copy_result as _copy
+from tests.result_copies import edit_result_json as _edit
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -30,19 +31,6 @@ def _check(d, capsys) -> tuple[int, str]:
     cap = capsys.readouterr()
     assert "Traceback" not in cap.out + cap.err
     return rc, cap.out
-
-
-def _copy(src: Path, tmp_path: Path) -> Path:
-    dst = tmp_path / src.name
-    shutil.copytree(src, dst)
-    return dst
-
-
-def _edit(d: Path, fn) -> None:
-    path = d / "result.json"
-    r = json.loads(path.read_text())
-    fn(r)
-    path.write_text(json.dumps(r))
 
 
 def test_genuine_design_passes_with_kkt_and_records(design_dir, tmp_path, capsys):

@@ -15,6 +15,8 @@ from hypothesis import strategies as st
 from sailopt.cli import main
 from sailopt.studies.certificate import recomputed
 from sailopt.studies.recompute import compare_bundle, parse_csv
+from tests.result_copies import copy_result as _copy
+from tests.result_copies import edit_result_json as _edit
 
 ROOT = Path(__file__).resolve().parents[1]
 CHEAP = ["seed_1kw_sizing", "seed_reproduction", "simulate_steady", "simulate_pulsating",
@@ -28,19 +30,6 @@ def pareto_dir(tmp_path_factory):
     assert main(["run", str(ROOT / "studies" / "pareto_aep_cost.yaml"), "--out", str(out),
                  "--quiet"]) == 0
     return out
-
-
-def _copy(src: Path, tmp_path: Path) -> Path:
-    dst = tmp_path / src.name
-    shutil.copytree(src, dst)
-    return dst
-
-
-def _edit(folder: Path, fn) -> None:
-    path = folder / "result.json"
-    r = json.loads(path.read_text())
-    fn(r)
-    path.write_text(json.dumps(r))
 
 
 def _check(folder, capsys) -> tuple[int, str]:
