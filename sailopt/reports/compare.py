@@ -16,8 +16,8 @@ import numpy as np
 
 from ..errors import StudyInputError
 from ..studies.results import atomic_write_text, load_tables
-from .document import HOURS_PER_YEAR, KWH_J, status_line
 from .figures import new_figure, png_bytes
+from .headline import HOURS_PER_YEAR, KWH_J, status_line
 
 DESIGN_ROWS = ("n_sails", "outer_diameter_m", "inner_diameter_m", "section_height_m",
                "mast_length_m", "upper_side_m", "lower_side_m", "platform_height_m",

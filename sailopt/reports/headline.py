@@ -1,0 +1,220 @@
+"""The words of a report: numbers without "-0", the status line (level and sentence), the
+headline rows of each study kind (the answer first: for a design the AEP verified in the
+consistent 3-D model with the design model's figure beside it) and the design table."""
+
+from __future__ import annotations
+
+import math
+import re
+
+from .front import front_groups
+
+KWH_J = 3.6e6
+HOURS_PER_YEAR = 8760.0
+GOOD_STATUS = {"feasible", "reproduced", "optimal", "success", "converged"}
+
+
+# --- numbers ------------------------------------------------------------------------------------
+
+
+_NEG_ZERO = re.compile(r"^-(0(\.0*)?(e[+-]?\d+)?)$")
+
+
+def _num(x: float, spec: str = ".4g") -> str:
+    """``x`` formatted with ``spec``; a value that rounds to zero never shows as "-0"."""
+    if x is None:
+        return "–"
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    if isinstance(x, int):
+        return f"{x:,}" if abs(x) >= 10000 else str(x)
+    if not math.isfinite(x):
+        return str(x)
+    text = format(x, spec)
+    m = _NEG_ZERO.match(text)
+    return m.group(1) if m else text
+
+
+def _fmt(x) -> str:
+    if x is None:
+        return "–"
+    if isinstance(x, (bool, int, float)):
+        return _num(x)
+    if isinstance(x, list):
+        if x and all(isinstance(v, dict) for v in x):
+            return "; ".join(", ".join(f"{k} {_fmt(v)}" for k, v in d.items()) for d in x)
+        return ", ".join(_fmt(v) for v in x)
+    if isinstance(x, dict):
+        return "; ".join(f"{k}: {_fmt(v)}" for k, v in x.items())
+    return str(x)
+
+
+def _energy(value_J: float | None) -> str:
+    return "–" if value_J is None else f"{_num(value_J / KWH_J, ',.4g')} kWh"
+
+
+# --- status -------------------------------------------------------------------------------------
+
+
+def verified_aep_kWh(result: dict) -> float | None:
+    """The AEP of the design verified in the consistent 3-D model, where result.json carries it:
+    ``verification.aep_3d_kWh`` (the form of ``sailopt verify``'s report) or
+    ``kpis.aep_verified_kWh``; None where the design has not been verified."""
+    ver = result.get("verification")
+    if isinstance(ver, dict) and isinstance(ver.get("aep_3d_kWh"), (int, float)):
+        return float(ver["aep_3d_kWh"])
+    value = result.get("kpis", {}).get("aep_verified_kWh")
+    return float(value) if isinstance(value, (int, float)) else None
+
+
+def status_line(result: dict) -> tuple[str, str]:
+    """(level, sentence): level "ok", "flagged" or "failed"; the sentence starts with the status
+    in capitals and says what failed or what is flagged."""
+    status = str(result.get("status", "unknown"))
+    failed = [c["name"] for c in result.get("constraints", []) if not c.get("satisfied", True)]
+    audit = result.get("audit", {})
+    problems, flags = [], []
+    if failed:
+        problems.append(f"{len(failed)} constraint(s) violated: " + "; ".join(failed[:5])
+                        + (" …" if len(failed) > 5 else ""))
+    if audit.get("verdict") == "fail":
+        problems.append(f"{audit.get('flagged_consistent', '?')} of sailopt's own power figures "
+                        "break Betz or the drag-device bound")
+    for flag in result.get("flags", []):
+        problems.append(f"FLAG: {flag}")
+    for check in result.get("sweep_failed_checks", []) or []:
+        problems.append(f"sweep: {check}")
+    ver = result.get("verification")
+    if isinstance(ver, dict) and ver.get("holds") is False:
+        problems.append("the 3-D verification does not hold: "
+                        + "; ".join(map(str, ver.get("reasons", []))))
+    seed_flags = audit.get("flagged_seed_figures", 0)
+    if seed_flags:
+        flags.append(f"{seed_flags} of the seeds' figures break a physical bound (Betz or the "
+                     "drag-device bound): flagged in the audit, not used by sailopt")
+    bad_status = status.lower() not in GOOD_STATUS
+    level = "failed" if (problems or bad_status) else ("flagged" if flags else "ok")
+    word = {"ok": status.upper(), "flagged": f"{status.upper()}, WITH FLAGS",
+            "failed": f"{status.upper()} — FAILED" if not bad_status else status.upper()}[level]
+    if level == "failed" and bad_status and not problems:
+        problems.append("the result is not a feasible, converged solution")
+    return level, " — ".join([word, *problems, *flags])
+
+
+# --- headline -------------------------------------------------------------------------------------
+
+
+def _q(result: dict, *path, default=None):
+    node = result
+    for key in path:
+        if not isinstance(node, dict) or key not in node:
+            return default
+        node = node[key]
+    return node
+
+
+def _design_headline(result: dict) -> list[tuple[str, str, str]]:
+    k = result.get("kpis", {})
+    aep = k.get("aep_J")
+    power = k.get("power_per_bin_W") or []
+    rated = max(power) if power else None
+    ver = verified_aep_kWh(result)
+    rows = [("AEP, design model", _energy(aep),
+             f"{k.get('power_model', '?')} model, IEC 61400-12-1 method of bins"),
+            ("AEP, verified in 3-D", f"{_num(ver, ',.4g')} kWh" if ver is not None
+             else "not verified in 3-D yet", "the consistent 3-D model (sailopt verify)")]
+    if "aep_quasi_static_kWh" in k:
+        rows.append(("AEP, quasi-static start", f"{_num(k['aep_quasi_static_kWh'], ',.4g')} kWh",
+                     "the periodic homotopy's start"))
+    if rated and aep is not None:
+        rows.append(("rated power", f"{_num(rated, ',.4g')} W", "largest bin power"))
+        rows.append(("capacity factor", _num(aep / (rated * HOURS_PER_YEAR * 3600.0), ".3f"),
+                     "AEP / (rated power · 8760 h)"))
+    rows += [("cost proxy", _num(k.get("cost_proxy")), "cost units"),
+             ("sails", _fmt(_q(result, "design", "n_sails", "value")), ""),
+             ("peak leg force", f"{_num(k.get('peak_leg_force_N'), ',.4g')} N", "design force"),
+             ("moving mass", f"{_num(k.get('moving_mass_kg'), ',.4g')} kg", "")]
+    return rows
+
+
+def _pareto_headline(result: dict) -> list[tuple[str, str, str]]:
+    k = result.get("kpis", {})
+    groups = front_groups(result.get("front", []))
+    rows = [("chosen design's AEP", f"{_num(k.get('chosen_aep_kWh'), ',.4g')} kWh",
+             "largest AEP per cost among the Pareto points"),
+            ("chosen design's cost", _num(k.get("chosen_cost")), "cost units"),
+            ("AEP, verified in 3-D",
+             f"{_num(verified_aep_kWh(result), ',.4g')} kWh" if verified_aep_kWh(result)
+             is not None else "not verified in 3-D yet", "the consistent 3-D model"),
+            ("points on the front", f"{k.get('n_points', '?')} budgets, {len(groups)} distinct "
+             "designs", f"{k.get('n_dominated', 0)} dominated, {k.get('n_failed', 0)} failed")]
+    return rows
+
+
+def _sizing_headline(result: dict) -> list[tuple[str, str, str]]:
+    k = result.get("kpis", {})
+    rows = [("rated power", f"{_num(k.get('rated_power_W'), ',.4g')} W", "N of seed 000 eq. 1")]
+    for case, aep in (k.get("aep_seed_formula_kWh") or {}).items():
+        bound = k.get("aep_consistent_bound_kWh", {}).get(case)
+        rows.append((f"AEP, {case}", f"{_num(aep, ',.4g')} kWh seeds' formula (flagged) · "
+                     f"{_num(bound, ',.4g')} kWh consistent bound",
+                     f"capacity factor {_num(k['capacity_factor_seed_formula'][case], '.3f')} · "
+                     f"{_num(k['capacity_factor_consistent_bound'][case], '.3f')}"))
+    site = _q(result, "design", "site_mean_wind_speed")
+    if isinstance(site, dict):
+        rows.append(("site", f"{_num(site['value'], '.3g')} m/s mean", site.get("description", "")))
+    for s in _q(result, "design", "sails_by_speed", default=[]) or []:
+        rows.append((f"sails, {s['case']}", f"{s['n_sails']} × D {_num(s['outer_diameter_m'], '.3g')}"
+                     f" m", f"seed area {_num(s['seed_area_m2'], '.4g')} m²"))
+    rows.append(("largest leg force", f"{_num(k.get('max_leg_force_N'), ',.4g')} N",
+                 "worst pose and case"))
+    return rows
+
+
+def _simulate_headline(result: dict) -> list[tuple[str, str, str]]:
+    k = result.get("kpis", {})
+    rows = [("mean electrical power", f"{_num(k.get('mean_electrical_power_W'), '.4g')} W",
+             f"at a mean wind of {_num(k.get('mean_wind_m_s'), '.3g')} m/s (second half)"),
+            ("drag-device bound", f"{_num(k.get('drag_device_bound_W'), '.4g')} W",
+             "(4/27)·C_D·½ρAv³ at the mean wind"),
+            ("peak tilt", f"{_num(k.get('peak_tilt_deg'), '.3g')} deg", ""),
+            ("energy balance residual", f"{_num(k.get('energy_balance_residual_J'), '.2g')} J",
+             "wind work − PTO − friction − Δ energy")]
+    if "qp_infeasible_fraction" in k:
+        rows.append(("preload QP infeasible", _num(k["qp_infeasible_fraction"], ".3g"),
+                     f"of {k.get('control_steps', '?')} controller steps"))
+    return rows
+
+
+def _seed_headline(result: dict) -> list[tuple[str, str, str]]:
+    claims = result.get("claims", [])
+    flagged = result.get("audit", {}).get("flagged_seed_figures", 0)
+    return [("seed claims reproduced", str(len(claims)), "each as printed and consistent"),
+            ("seed figures breaking a bound", str(flagged), "Betz or the drag-device bound")]
+
+
+HEADLINES = {"design": _design_headline, "pareto": _pareto_headline, "sizing": _sizing_headline,
+             "simulate": _simulate_headline, "control": _simulate_headline,
+             "seed_reproduction": _seed_headline}
+
+
+def headline_rows(result: dict) -> list[tuple[str, str, str]]:
+    """(quantity, value with unit, note) of the kind's key figures."""
+    fn = HEADLINES.get(result.get("kind"))
+    try:
+        return fn(result) if fn else []
+    except (KeyError, TypeError, ValueError):
+        return []
+
+
+def design_table(result: dict) -> list[list[str]]:
+    """(quantity, value, unit) of a design's values, or of a Pareto result's chosen design."""
+    from ..physics.station import DESIGN_UNITS
+
+    design = result.get("design", {})
+    if result.get("kind") == "pareto":
+        chosen = design.get("chosen") or {}
+        return [[n, _num(v), DESIGN_UNITS.get(n, "")] for n, v in chosen.items()
+                if isinstance(v, (int, float))]
+    return [[n, _fmt(q["value"]), q.get("unit", "")] for n, q in design.items()
+            if isinstance(q, dict) and "value" in q]

@@ -1,0 +1,213 @@
+"""The tables of a report: constraint rows (failed, binding, then by margin) with their
+sensitivities, and every full table that the report folds in ``<details>``."""
+
+from __future__ import annotations
+
+import math
+
+from .front import front_groups
+from .headline import HOURS_PER_YEAR, KWH_J, _fmt, _num, design_table
+
+BINDING_REL = 1e-6
+"""A satisfied row whose margin is at most this fraction of its limit (of 1 where the limit is 0)
+counts as binding (active)."""
+
+
+# --- constraints --------------------------------------------------------------------------------
+
+
+def constraint_state(c: dict) -> tuple[str, float | None]:
+    """("FAIL" | "binding" | "ok", relative margin or None). The relative margin is the margin
+    over the limit; a row whose limit is 0 (g(x) ≤ 0) has none (its margin is shown in its unit).
+    A satisfied row within the solver's tolerance of its limit is binding, margin 0."""
+    if not c.get("satisfied", True):
+        return "FAIL", None
+    m = c.get("margin")
+    lim = c["upper"] if c.get("upper") is not None else c.get("lower")
+    if m is None or lim is None:
+        return "ok", None
+    scale = abs(lim) if lim != 0 else 1.0
+    if m <= BINDING_REL * scale:
+        return "binding", 0.0
+    return "ok", (m / abs(lim) if lim != 0 else None)
+
+
+def _constraint_sort_key(c: dict):
+    state, rel = constraint_state(c)
+    order = {"FAIL": 0, "binding": 1, "ok": 2}[state]
+    m = c.get("margin")
+    return (order, rel if rel is not None else math.inf,
+            m if isinstance(m, (int, float)) else math.inf)
+
+
+def _margin_text(c: dict) -> str:
+    state, _ = constraint_state(c)
+    m = c.get("margin")
+    if m is None:
+        return "–"
+    if state == "binding":
+        return "0 (at the limit)"
+    if state == "FAIL":
+        return f"violated by {_num(-m)} {c.get('unit', '')}".strip()
+    return f"{_num(m)} {c.get('unit', '')}".strip()
+
+
+def _constraint_rows(cons: list[dict], sens: dict[str, str]) -> list[list[str]]:
+    rows = []
+    for c in sorted(cons, key=_constraint_sort_key):
+        state, rel = constraint_state(c)
+        rows.append([state, c["name"], _fmt(c["value"]), _fmt(c.get("lower")),
+                     _fmt(c.get("upper")), c.get("unit", ""), _margin_text(c),
+                     "–" if rel is None else _num(rel, ".3g"), sens.get(c["name"], "")])
+    return rows
+
+
+def _sensitivity_text(s: dict) -> str:
+    value, unit = s.get("d_objective_d_limit"), str(s.get("unit", ""))
+    if value is None:
+        return "–"
+    if unit.startswith("J per "):
+        return f"{_num(value / KWH_J, '.4g')} kWh per {unit[6:]}"
+    return f"{_num(value)} {unit}"
+
+
+# --- sections -----------------------------------------------------------------------------------
+
+
+def _aep_bin_rows(result: dict, tables: dict) -> list[list[str]] | None:
+    """Per bin of a design: wind speed, probability and hours a year the method of bins gives it,
+    power, AEP share (kWh)."""
+    table = tables.get("aep_per_bin")
+    if not table or not table[1]:
+        return None
+    header, rows = table
+    try:
+        from ..config.loader import parse_study_dict
+        from ..studies import build
+        from ..studies.sizing import bin_probabilities
+
+        study = parse_study_dict(result["study"], "result.json")
+        speeds = [float(r[header.index("wind_speed_m_s")]) for r in rows]
+        import numpy as np
+
+        prob = bin_probabilities(np.asarray(speeds), build.site_cdf(study.site))
+    except Exception:  # noqa: BLE001 - a report never fails on an old or foreign result
+        prob = None
+    out = []
+    for i, r in enumerate(rows):
+        p = None if prob is None else float(prob[i])
+        out.append([_num(float(r[header.index("wind_speed_m_s")])),
+                    "–" if p is None else _num(p, ".4g"),
+                    "–" if p is None else _num(p * HOURS_PER_YEAR, ",.1f"),
+                    _num(float(r[header.index("power_W")]), ".4g"),
+                    _num(float(r[header.index("aep_share_J")]) / KWH_J, ".4g")])
+    return out
+
+
+def _sections(result: dict, tables: dict | None = None):
+    """(title, header, rows, note) of every full table, folded in the report."""
+    tables = tables or {}
+    sens = {s["constraint"]: _sensitivity_text(s) for s in result.get("sensitivities", [])
+            if isinstance(s, dict) and "constraint" in s}
+    out = []
+    cons = result.get("constraints", [])
+    if cons:
+        out.append(("All constraints (failed, binding, then by margin)",
+                    ["", "constraint", "value", "lower", "upper", "unit", "margin",
+                     "relative margin", "sensitivity"], _constraint_rows(cons, sens), ""))
+    audit = result.get("audit", {})
+    if audit.get("lines"):
+        out.append((f"Physics audit — sailopt's own figures: {audit.get('verdict', '–')} "
+                    f"({audit.get('flagged_consistent', 0)} flagged); the seeds' figures: "
+                    f"{audit.get('flagged_seed_figures', 0)} flagged",
+                    ["", "figure", "source", "reference area", "area m²", "C_P", "Betz", "C_D",
+                     "(4/27)·C_D", "flags"],
+                    [["!!" if ln["flags"] else "", ln["figure"], ln["source"], ln["area_name"],
+                      _fmt(ln["area_m2"]), _fmt(ln["power_coefficient"]), _fmt(ln["betz_limit"]),
+                      _fmt(ln["drag_coefficient"]), _fmt(ln["drag_bound"]), "; ".join(ln["flags"])]
+                     for ln in audit["lines"]],
+                    "!! rows break a bound; the verdict counts sailopt's own figures only "
+                    "(the seeds' are reported, flagged, not hidden)"))
+    bins = _aep_bin_rows(result, tables)
+    if bins:
+        out.append(("AEP per wind bin (IEC 61400-12-1 method of bins)",
+                    ["wind speed m/s", "probability", "hours per year h", "power W", "AEP kWh"],
+                    bins, "probability: the fraction of the year the bin's power counts for"))
+    kpis = result.get("kpis", {})
+    if kpis:
+        out.append(("Key figures", ["quantity", "value"],
+                    [[k, _fmt(v)] for k, v in kpis.items() if not isinstance(v, dict)], ""))
+    rows = design_table(result)
+    if rows and result.get("kind") != "pareto":
+        out.append(("Design", ["quantity", "value", "unit"], rows, ""))
+    sails = result.get("design", {}).get("sails_by_speed")
+    if sails:
+        keys = list(sails[0])
+        out.append(("Sails by case", keys, [[_fmt(s[k]) for k in keys] for s in sails], ""))
+    front = result.get("front")
+    if front:
+        out.append(("Front, one row per distinct design",
+                    ["budgets ε", "points", "label", "sails", "AEP kWh", "cost", "status"],
+                    [[_eps_range(front, g), str(len(g)), front[g[0]].get("label", ""),
+                      _fmt(front[g[0]].get("n_sails")),
+                      _num((front[g[0]].get("aep_J") or math.nan) / KWH_J, ".5g"),
+                      _num(front[g[0]].get("cost")), front[g[0]].get("status", "")]
+                     for g in front_groups(front)],
+                    "budgets that gave the same design (the budget does not bind there) are "
+                    "one row"))
+    starts = result.get("starts")
+    if starts and len(starts) > 1:
+        kept = next((st["objective"] for st in starts if st.get("kept")), None)
+
+        def below_kept(value):
+            # relative, so that starts that reached the same optimum read as ~1e-12
+            return "" if value is None or not kept else f"{(value - kept) / abs(kept):.2e}"
+
+        def objective(st):
+            if st.get("unit") == "J" and st.get("objective") is not None:
+                return _num(st["objective"] / KWH_J, ".6g"), "kWh"
+            return _fmt(st.get("objective")), st.get("unit", "")
+
+        out.append(("Starts (the optimum is local: one row per start design)",
+                    ["start", "IPOPT status", "objective", "unit", "relative to kept", "kept"],
+                    [[str(st["start"]), st["status"], *objective(st),
+                      below_kept(st["objective"]), "yes" if st.get("kept") else ""]
+                     for st in starts], ""))
+    solver = result.get("solver", {})
+    if solver:
+        out.append(("Solver", ["item", "value"],
+                    [[k, _solver_value(k, v)] for k, v in solver.items()], ""))
+    return out
+
+
+def _eps_range(front: list[dict], group: list[int]) -> str:
+    eps = [front[i].get("epsilon") for i in group]
+    if len(eps) == 1:
+        return _fmt(eps[0])
+    return f"{_fmt(eps[0])} … {_fmt(eps[-1])}"
+
+
+def _solver_value(key: str, value) -> str:
+    if key == "stages" and isinstance(value, list):
+        return "; ".join(f"{s.get('stage', '?')}: {s.get('status', '?')}, "
+                         f"{s.get('iterations', '?')} iterations" for s in value
+                         if isinstance(s, dict))
+    return _fmt(value)
+
+
+def _binding(result: dict) -> tuple[list[str], list[list[str]], str]:
+    """The binding (and failed) constraint rows and every sensitivity, largest first."""
+    sens_list = [s for s in result.get("sensitivities", []) if isinstance(s, dict)]
+    sens = {s["constraint"]: _sensitivity_text(s) for s in sens_list if "constraint" in s}
+    cons = {c["name"]: c for c in result.get("constraints", [])}
+    rows = [r for r in _constraint_rows(list(cons.values()), sens) if r[0] in ("FAIL", "binding")]
+    named = {r[1] for r in rows}
+    for s in sorted(sens_list, key=lambda s: -abs(s.get("d_objective_d_limit") or 0.0)):
+        if s.get("constraint") not in named:
+            rows.append(["binding", s["constraint"], "", "", "", "", "0 (at the limit)", "0",
+                         _sensitivity_text(s)])
+    header = ["", "constraint", "value", "lower", "upper", "unit", "margin", "relative margin",
+              "sensitivity d objective / d limit"]
+    note = ("" if rows else "no constraint is binding") if result.get("constraints") or sens_list \
+        else "this result has no constraint rows"
+    return header, rows, note
