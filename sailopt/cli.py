@@ -63,6 +63,19 @@ def _cmd_report(args) -> int:
     d = Path(args.result_dir)
     if not (d / "result.json").is_file():
         raise StudyInputError("no result.json in this folder", str(d))
+    if args.out:  # the result folder is only read; the report goes elsewhere
+        try:
+            written = regenerate_report(d, args.out)
+        except StudyInputError:
+            raise
+        except (json.JSONDecodeError, KeyError, ValueError, TypeError, AttributeError,
+                IndexError) as exc:
+            raise StudyInputError(f"result.json is not a usable sailopt result ({exc!r})",
+                                  str(d)) from None
+        except OSError as exc:
+            raise StudyInputError(f"cannot write the report ({exc.strerror})", "--out") from None
+        print(f"report written to {args.out}: {', '.join(p.name for p in written)}")
+        return 0
     if not is_owned(d):
         raise StudyInputError(f"not a result folder written by sailopt (no {MARKER_NAME} marker, "
                               "or a symbolic link); sailopt writes reports only into its own "
@@ -204,6 +217,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     rp = sub.add_parser("report", help="regenerate report.html / report.md of a result directory")
     rp.add_argument("result_dir", help="a result directory written by 'sailopt run'")
+    rp.add_argument("--out", help="write report.md, report.html and the figures into this "
+                    "folder instead (the result folder is only read)")
     rp.set_defaults(func=_cmd_report)
 
     cp = sub.add_parser("compare", help="key figures, design values and power curves of "

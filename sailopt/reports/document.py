@@ -42,6 +42,12 @@ FIGURE_CAPTIONS = {
     "fig_pareto.png": "Pareto front AEP against cost, every point visible, the chosen design "
                       "ringed; repeated designs drawn once and counted",
     "fig_front_designs.png": "Design variables along the Pareto front (one panel per variable)",
+    "fig_verification_power.png": "3-D verification: the steady 3-D power curve beside the design "
+                                  "model's, both AEPs (method of bins), and each bin's deviation "
+                                  "against the ±10 % criterion",
+    "fig_verification_envelopes.png": "3-D verification envelopes of the steady, NTM and EOG "
+                                      "runs (tilt, apparent incidence, leg force, stroke, leg "
+                                      "length) against their limits; a red × marks a fall-over",
     "fig_orbits.png": "Periodic orbits per wind bin: tilt over one cycle and the windage schedule",
     "fig_fig4_maps.png": "Seed 000 Fig. 4: reaction forces and moments against wind direction and "
                          "tilt, as printed and consistent (quasi-static; one colour scale per "
@@ -53,6 +59,12 @@ KIND_CAPTIONS = {
     ("pareto", "fig_power_curve.png"): "The chosen design's power curve against the drag-device "
                                        "bound, and its AEP per wind bin",
     ("pareto", "fig_station_3d.png"): "The chosen design at home and at the extreme tilt",
+    ("pareto", "fig_verification_power.png"): "3-D verification of the chosen design: the steady "
+                                              "3-D power curve beside the design model's, both "
+                                              "AEPs, each bin's deviation against ±10 %",
+    ("pareto", "fig_verification_envelopes.png"): "3-D verification envelopes of the chosen "
+                                                  "design (steady, NTM and EOG runs) against "
+                                                  "their limits; a red × marks a fall-over",
 }
 HEADLINE_FIGURE = {"design": "fig_power_curve.png", "sizing": "fig_power_curve.png",
                    "pareto": "fig_pareto.png", "simulate": "fig_timeseries.png",
@@ -80,6 +92,8 @@ def _title(result: dict) -> str:
 
 def _split_figures(result: dict, figures: dict[str, bytes]):
     head = HEADLINE_FIGURE.get(result.get("kind"))
+    if result.get("kind") == "design" and "fig_verification_power.png" in figures:
+        head = "fig_verification_power.png"  # the verified power curve is the answer
     head = head if head in figures else None
     return head, [f for f in figures if f != head]
 
@@ -216,12 +230,14 @@ def figures_for(result: dict, tables: dict) -> dict[str, bytes]:
         return sizing_figures(result, tables)
     if result.get("kind") == "design":
         from .simulate_plots import design_figures
+        from .verification_plots import verification_figures
 
-        return design_figures(result, tables)
+        return design_figures(result, tables) | verification_figures(result)
     if result.get("kind") == "pareto" and result.get("front"):
         from .pareto_plots import pareto_figures
+        from .verification_plots import verification_figures
 
-        return pareto_figures(result, tables)
+        return pareto_figures(result, tables) | verification_figures(result)
     if result.get("kind") == "control" and "control_log" in tables:
         from .simulate_plots import control_figures
 
@@ -248,15 +264,25 @@ def report_files(result: dict, tables: dict) -> dict[str, bytes]:
     return files
 
 
-def regenerate_report(result_dir: str | Path) -> list[Path]:
-    """Rewrite the report files of an existing result directory (each file atomically)."""
+def regenerate_report(result_dir: str | Path, out_dir: str | Path | None = None) -> list[Path]:
+    """Rewrite the report files of an existing result directory (each file atomically), or,
+    with ``out_dir``, write them there instead (created; the result folder is only read). An
+    ``out_dir`` that holds another result's result.json is refused."""
     d = Path(result_dir)
     result = json.loads((d / "result.json").read_text(encoding="utf-8"))
     if not isinstance(result, dict):
         raise TypeError("result.json must hold a mapping")
+    target = d if out_dir is None else Path(out_dir)
+    if out_dir is not None and target.resolve() != d.resolve():
+        if (target / "result.json").exists():
+            from ..errors import StudyInputError
+
+            raise StudyInputError("--out must not be another result folder (it holds "
+                                  "result.json)", str(target))
+        target.mkdir(parents=True, exist_ok=True)
     written = []
     for name, data in report_files(result, load_tables(d)).items():
-        path = d / name
+        path = target / name
         if name.endswith(".png"):
             tmp = path.with_name(f".{name}.tmp")
             tmp.write_bytes(data)

@@ -88,6 +88,12 @@ def status_line(result: dict) -> tuple[str, str]:
     if isinstance(ver, dict) and ver.get("holds") is False:
         problems.append("the 3-D verification does not hold: "
                         + "; ".join(map(str, ver.get("reasons", []))))
+    verified = []
+    if result.get("kind") in ("design", "pareto") and status.lower() in GOOD_STATUS:
+        if isinstance(ver, dict) and ver.get("holds") is True:
+            verified.append("holds in the consistent 3-D model")
+        elif not isinstance(ver, dict) and verified_aep_kWh(result) is None:
+            flags.append("not verified in the consistent 3-D model")
     seed_flags = audit.get("flagged_seed_figures", 0)
     if seed_flags:
         flags.append(f"{seed_flags} of the seeds' figures break a physical bound (Betz or the "
@@ -98,7 +104,7 @@ def status_line(result: dict) -> tuple[str, str]:
             "failed": f"{status.upper()} — FAILED" if not bad_status else status.upper()}[level]
     if level == "failed" and bad_status and not problems:
         problems.append("the result is not a feasible, converged solution")
-    return level, " — ".join([word, *problems, *flags])
+    return level, " — ".join([word, *problems, *flags, *(verified if level != "failed" else [])])
 
 
 # --- headline -------------------------------------------------------------------------------------
@@ -113,23 +119,64 @@ def _q(result: dict, *path, default=None):
     return node
 
 
+def _verification_rows(result: dict, design_aep_kWh: float | None,
+                       verified_name: str = "AEP, verified in 3-D") -> list[tuple[str, str, str]]:
+    """The verified (3-D) AEP with the design model's beside it, and the verification status."""
+    from .verification_plots import status_text, verification_block
+
+    ver = verified_aep_kWh(result)
+    block = verification_block(result)
+    if ver is None:
+        mode = _q(result, "study", "verification")
+        why = ("the study sets verification: none" if mode == "none"
+               else "sailopt verify RESULT runs it")
+        return [(verified_name, "not verified in 3-D yet", why),
+                ("3-D verification", "not run", "a design is certified only once it holds "
+                 "in the consistent 3-D model")]
+    beside = ""
+    if design_aep_kWh:
+        beside = (f"design model {_num(design_aep_kWh, ',.4g')} kWh "
+                  f"({_num(100 * (ver - design_aep_kWh) / design_aep_kWh, '+.1f')} %) · ")
+    rows = [(verified_name, f"{_num(ver, ',.4g')} kWh",
+             beside + "steady runs in the consistent 3-D model, method of bins")]
+    if block is not None:
+        rows.append(("3-D verification", "holds" if block.get("holds") else "does NOT hold",
+                     status_text(block).split(": ", 1)[1]))
+    return rows
+
+
+def _verified_power(result: dict) -> list[float]:
+    block = result.get("verification")
+    bins = block.get("bins") if isinstance(block, dict) else None
+    return [float(b["electrical_power_W"]) for b in bins or []
+            if isinstance(b, dict) and isinstance(b.get("electrical_power_W"), (int, float))]
+
+
 def _design_headline(result: dict) -> list[tuple[str, str, str]]:
     k = result.get("kpis", {})
     aep = k.get("aep_J")
     power = k.get("power_per_bin_W") or []
     rated = max(power) if power else None
-    ver = verified_aep_kWh(result)
-    rows = [("AEP, design model", _energy(aep),
-             f"{k.get('power_model', '?')} model, IEC 61400-12-1 method of bins"),
-            ("AEP, verified in 3-D", f"{_num(ver, ',.4g')} kWh" if ver is not None
-             else "not verified in 3-D yet", "the consistent 3-D model (sailopt verify)")]
+    aep_kWh = None if aep is None else aep / KWH_J
+    rows = _verification_rows(result, aep_kWh)
+    rows.insert(1, ("AEP, design model", _energy(aep),
+                    f"{k.get('power_model', '?')} model, IEC 61400-12-1 method of bins"))
     if "aep_quasi_static_kWh" in k:
         rows.append(("AEP, quasi-static start", f"{_num(k['aep_quasi_static_kWh'], ',.4g')} kWh",
                      "the periodic homotopy's start"))
+    ver, p3 = verified_aep_kWh(result), _verified_power(result)
     if rated and aep is not None:
-        rows.append(("rated power", f"{_num(rated, ',.4g')} W", "largest bin power"))
-        rows.append(("capacity factor", _num(aep / (rated * HOURS_PER_YEAR * 3600.0), ".3f"),
-                     "AEP / (rated power · 8760 h)"))
+        if ver is not None and p3 and max(p3) > 0:
+            rows.append(("rated power", f"{_num(max(p3), ',.4g')} W in 3-D",
+                         f"design model {_num(rated, ',.4g')} W; largest bin power"))
+            rows.append(("capacity factor",
+                         f"{_num(ver / (max(p3) * HOURS_PER_YEAR / 1e3), '.3f')} in 3-D",
+                         f"design model {_num(aep / (rated * HOURS_PER_YEAR * 3600.0), '.3f')}; "
+                         "AEP / (rated power · 8760 h)"))
+        else:
+            rows.append(("rated power", f"{_num(rated, ',.4g')} W", "largest bin power"))
+            rows.append(("capacity factor", _num(aep / (rated * HOURS_PER_YEAR * 3600.0), ".3f"),
+                         "AEP / (rated power · 8760 h)"))
     rows += [("cost proxy", _num(k.get("cost_proxy")), "cost units"),
              ("sails", _fmt(_q(result, "design", "n_sails", "value")), ""),
              ("peak leg force", f"{_num(k.get('peak_leg_force_N'), ',.4g')} N", "design force"),
@@ -140,14 +187,14 @@ def _design_headline(result: dict) -> list[tuple[str, str, str]]:
 def _pareto_headline(result: dict) -> list[tuple[str, str, str]]:
     k = result.get("kpis", {})
     groups = front_groups(result.get("front", []))
-    rows = [("chosen design's AEP", f"{_num(k.get('chosen_aep_kWh'), ',.4g')} kWh",
-             "largest AEP per cost among the Pareto points"),
-            ("chosen design's cost", _num(k.get("chosen_cost")), "cost units"),
-            ("AEP, verified in 3-D",
-             f"{_num(verified_aep_kWh(result), ',.4g')} kWh" if verified_aep_kWh(result)
-             is not None else "not verified in 3-D yet", "the consistent 3-D model"),
-            ("points on the front", f"{k.get('n_points', '?')} budgets, {len(groups)} distinct "
-             "designs", f"{k.get('n_dominated', 0)} dominated, {k.get('n_failed', 0)} failed")]
+    rows = _verification_rows(result, k.get("chosen_aep_kWh"),
+                              "chosen design's AEP, verified in 3-D")
+    rows[1:1] = [("chosen design's AEP, design model",
+                  f"{_num(k.get('chosen_aep_kWh'), ',.4g')} kWh",
+                  "largest AEP per cost among the Pareto points")]
+    rows += [("chosen design's cost", _num(k.get("chosen_cost")), "cost units"),
+             ("points on the front", f"{k.get('n_points', '?')} budgets, {len(groups)} distinct "
+              "designs", f"{k.get('n_dominated', 0)} dominated, {k.get('n_failed', 0)} failed")]
     return rows
 
 

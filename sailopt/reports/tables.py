@@ -133,6 +133,13 @@ def _sections(result: dict, tables: dict | None = None):
         out.append(("AEP per wind bin (IEC 61400-12-1 method of bins)",
                     ["wind speed m/s", "probability", "hours per year h", "power W", "AEP kWh"],
                     bins, "probability: the fraction of the year the bin's power counts for"))
+    from .verification_plots import TABLE_HEADER, verification_rows
+
+    ver_rows = verification_rows(result)
+    if ver_rows:
+        out.append(("3-D verification runs (steady per bin, then NTM and EOG)", TABLE_HEADER,
+                    ver_rows, "steady: settled runs at each bin's speed with the design's own "
+                    "control; leg length: the smallest and largest over the run"))
     kpis = result.get("kpis", {})
     if kpis:
         out.append(("Key figures", ["quantity", "value"],
