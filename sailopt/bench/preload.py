@@ -9,7 +9,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..physics.legs import LegModel
-from ..physics.platform import PlatformGeometry, jacobian, leg_length_changes_m, tilt_pose
+from ..physics.platform import jacobian, tilt_pose
+from ..physics.platform_geometry import PlatformGeometry, leg_length_changes_m
 from ..problems.preload import (
     OPTIMAL,
     PreloadQPConfig,

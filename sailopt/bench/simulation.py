@@ -7,12 +7,12 @@ import time
 
 import numpy as np
 
-from ..physics import wind as windmod
+from ..physics import iec_wind
 from ..physics.aero import RingWingAero
 from ..physics.body import combine_parts, point_mass_part, torus_sail_part, tube_part
 from ..physics.dynamics import StationModel
 from ..physics.legs import LegModel
-from ..physics.platform import PlatformGeometry
+from ..physics.platform_geometry import PlatformGeometry
 from ..physics.sail import TorusSail
 from ..problems.jit import CompilationUnavailable
 from ..problems.simulation import StationSimulator, in_phase_windage_law, static_equilibrium
@@ -50,11 +50,11 @@ def simulation_real_time_factor(duration_s: float = 600.0, mean_wind_m_s: float 
     C compiler is available) on the same record; builds (and compilation) are timed apart."""
     model = benchmark_station()
     x0 = static_equilibrium(model, 0.0)
-    sigma = float(windmod.normal_turbulence_sigma1_iec61400_1(
-        mean_wind_m_s, windmod.turbulence_category_iref("B")))
+    sigma = float(iec_wind.normal_turbulence_sigma1_iec61400_1(
+        mean_wind_m_s, iec_wind.turbulence_category_iref("B")))
     n = int(round(duration_s / step_s))
-    _, u = windmod.kaimal_time_series(duration_s + step_s, step_s, mean_wind_m_s, sigma,
-                                      float(windmod.kaimal_length_scale_m(11.0, "u")), seed)
+    _, u = iec_wind.kaimal_time_series(duration_s + step_s, step_s, mean_wind_m_s, sigma,
+                                      float(iec_wind.kaimal_length_scale_m(11.0, "u")), seed)
     speed = u[: n + 1].clip(min=0.0)
     res, build_s, run_s = _timed_run(model, False, x0, step_s, n, speed)
     out = {"simulated_s": duration_s, "steps": n, "step_s": step_s,

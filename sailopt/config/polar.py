@@ -1,5 +1,5 @@
 """The study's polar file (``aero.model: polar``), read by the one parser sailopt has for it,
-:meth:`sailopt.physics.aero.PolarTable.from_csv`, both when a study is validated and when it runs.
+:meth:`sailopt.physics.polar_table.PolarTable.from_csv`, both when a study is validated and when it runs.
 
 A relative ``polar_file`` is relative to the study file's folder. A polar file is not a study, so
 an error about it never repeats its contents: the parser's message is kept without the pieces of
@@ -11,7 +11,7 @@ import re
 from pathlib import Path
 
 from ..errors import StudyInputError
-from ..physics import aero
+from ..physics import aero, polar_table
 from .base import _show, sanitised
 
 POLAR_FIELD = "aero.polar_file"
@@ -52,12 +52,12 @@ def clean_problem(message: str) -> str:
     return sanitised(text, _MAX_PROBLEM_CHARACTERS)
 
 
-def load_polar(polar_file: str, base_dir: str | Path | None) -> aero.PolarTable:
+def load_polar(polar_file: str, base_dir: str | Path | None) -> polar_table.PolarTable:
     """The polar table of ``polar_file`` (see :func:`polar_path`); an unusable file raises
     :class:`PolarFileProblem` with a message that names no content of the file."""
     path = polar_path(polar_file, base_dir)
     try:
-        return aero.PolarTable.from_csv(path)
+        return polar_table.PolarTable.from_csv(path)
     except StudyInputError as exc:
         raise PolarFileProblem(clean_problem(exc.problems[0])) from None
     except OSError as exc:  # e.g. a file that may be listed but not opened

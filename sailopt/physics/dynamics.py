@@ -48,6 +48,7 @@ import numpy as np
 from sailopt import backend as B
 from sailopt.physics.aero import AeroModel
 from sailopt.physics.body import GRAVITY_M_S2, MassProperties
+from sailopt.physics.inputs import checked_vector, common_kind
 from sailopt.physics.legs import (
     LegModel,
     electrical_power_W,
@@ -56,7 +57,8 @@ from sailopt.physics.legs import (
     leg_potential_J,
     pto_power_W,
 )
-from sailopt.physics.platform import PlatformGeometry, jacobian, leg_lengths_m
+from sailopt.physics.platform import jacobian
+from sailopt.physics.platform_geometry import PlatformGeometry, leg_lengths_m
 from sailopt.physics.rotations import downwind_unit_vector, rotation_from_rpy, skew
 from sailopt.physics.wind import shear_power_law
 
@@ -282,26 +284,6 @@ class Powers(NamedTuple):
 # --- input handling ---------------------------------------------------------------------------
 
 
-def _vector(name: str, v, n: int):
-    if B.is_symbolic(v):
-        if v.numel() != n:
-            raise ValueError(f"{name} must have {n} entries, got shape {v.shape}")
-        return ca.reshape(v, n, 1)
-    arr = np.asarray(v.full() if isinstance(v, ca.DM) else v, dtype=float).ravel()
-    if arr.shape != (n,) or not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be a finite vector of {n} entries, got {v!r}")
-    return arr
-
-
-def _lift(*vectors):
-    """All numeric if none is symbolic, else every one of the symbolic kind (SX or MX)."""
-    kinds = [type(v) for v in vectors if B.is_symbolic(v)]
-    if not kinds:
-        return vectors
-    kind = ca.MX if ca.MX in kinds else ca.SX
-    return tuple(v if isinstance(v, kind) else kind(ca.DM(v)) for v in vectors)
-
-
 def _check_windage(model: StationModel, windage) -> None:
     if not B.is_symbolic(windage):
         _finite("windage", windage, model.windage_min, 1.0, f"in [u_min = {model.windage_min}, 1]")
@@ -329,8 +311,8 @@ def state_vector(p_m, rpy_rad, v_m_s=(0.0, 0.0, 0.0), omega_rad_s=(0.0, 0.0, 0.0
     numpy.ndarray or casadi.SX/MX
         x (12).
     """
-    return B.vertcat(_vector("p_m", p_m, 3), _vector("rpy_rad", rpy_rad, 3),
-                     _vector("v_m_s", v_m_s, 3), _vector("omega_rad_s", omega_rad_s, 3))
+    return B.vertcat(checked_vector("p_m", p_m, 3), checked_vector("rpy_rad", rpy_rad, 3),
+                     checked_vector("v_m_s", v_m_s, 3), checked_vector("omega_rad_s", omega_rad_s, 3))
 
 
 def controls_vector(windage, preloads_m=0.0):
@@ -351,7 +333,7 @@ def controls_vector(windage, preloads_m=0.0):
     if not B.is_symbolic(preloads_m):
         lc = np.asarray(preloads_m, dtype=float).ravel()
         preloads_m = np.full(6, lc[0]) if lc.size == 1 else lc
-    return B.vertcat(windage, _vector("preloads_m", preloads_m, 6))
+    return B.vertcat(windage, checked_vector("preloads_m", preloads_m, 6))
 
 
 def motion_from_state(x) -> BodyMotion:
@@ -367,7 +349,7 @@ def motion_from_state(x) -> BodyMotion:
     BodyMotion
         The pose and twist.
     """
-    x = _vector("x", x, STATE_SIZE)
+    x = checked_vector("x", x, STATE_SIZE)
     return BodyMotion(x[0:3], rotation_from_rpy(x[3], x[4], x[5]), x[6:9], x[9:12])
 
 
@@ -543,7 +525,7 @@ def aerodynamic_load(model: StationModel, motion: BodyMotion, windage, wind) -> 
     AeroLoad
         Force (N), arm (m), velocities (m/s), incidence (rad) and effective windage.
     """
-    wind = _vector("wind", wind, WIND_SIZE)
+    wind = checked_vector("wind", wind, WIND_SIZE)
     _check_wind(wind)
     p, R, v, omega = motion
     d = downwind_unit_vector(wind[1])
@@ -597,9 +579,9 @@ def leg_state(model: StationModel, x, preloads_m=0.0) -> LegState:
     LegState
         Lengths, rates, forces and J.
     """
-    x = _vector("x", x, STATE_SIZE)
+    x = checked_vector("x", x, STATE_SIZE)
     lc = controls_vector(1.0, preloads_m)[1:]
-    x, lc = _lift(x, lc)
+    x, lc = common_kind(x, lc)
     return _leg_state(model, motion_from_state(x), lc)
 
 
@@ -625,7 +607,7 @@ def body_loads(model: StationModel, motion: BodyMotion, controls, wind) -> Loads
     Loads
         The wrenches.
     """
-    controls = _vector("controls", controls, CONTROL_SIZE)
+    controls = checked_vector("controls", controls, CONTROL_SIZE)
     weight = model.mass.mass_kg * GRAVITY_M_S2
     r = mass_centre_arm_m(model, motion.R)
     gravity_force = np.array([0.0, 0.0, -weight]) + 0.0 * r  # 0·r: same kind as r (np/CasADi)
@@ -716,9 +698,9 @@ def state_derivative(model: StationModel, x, controls, wind):
     numpy.ndarray or casadi.SX/MX
         ẋ (12).
     """
-    x, controls, wind = _lift(_vector("x", x, STATE_SIZE),
-                              _vector("controls", controls, CONTROL_SIZE),
-                              _vector("wind", wind, WIND_SIZE))
+    x, controls, wind = common_kind(checked_vector("x", x, STATE_SIZE),
+                              checked_vector("controls", controls, CONTROL_SIZE),
+                              checked_vector("wind", wind, WIND_SIZE))
     motion = motion_from_state(x)
     loads = body_loads(model, motion, controls, wind)
     a_p, omega_dot = accelerations(model, motion, loads.total)
@@ -745,7 +727,8 @@ def energies(model: StationModel, x, controls) -> Energies:
     Energies
         The three energies in J.
     """
-    x, controls = _lift(_vector("x", x, STATE_SIZE), _vector("controls", controls, CONTROL_SIZE))
+    x, controls = common_kind(checked_vector("x", x, STATE_SIZE),
+                              checked_vector("controls", controls, CONTROL_SIZE))
     motion = motion_from_state(x)
     m = model.mass.mass_kg
     r = mass_centre_arm_m(model, motion.R)
@@ -784,9 +767,9 @@ def powers(model: StationModel, x, controls, wind, preload_rates_m_s=0.0) -> Pow
         The power flows in W.
     """
     rates_lc = controls_vector(0.0, preload_rates_m_s)[1:]
-    x, controls, wind, rates_lc = _lift(_vector("x", x, STATE_SIZE),
-                                        _vector("controls", controls, CONTROL_SIZE),
-                                        _vector("wind", wind, WIND_SIZE), rates_lc)
+    x, controls, wind, rates_lc = common_kind(checked_vector("x", x, STATE_SIZE),
+                                        checked_vector("controls", controls, CONTROL_SIZE),
+                                        checked_vector("wind", wind, WIND_SIZE), rates_lc)
     motion = motion_from_state(x)
     aero = aerodynamic_load(model, motion, controls[0], wind)
     legs = _leg_state(model, motion, controls[1:7])

@@ -35,16 +35,16 @@ from sailopt.physics.body import GRAVITY_M_S2
 from sailopt.physics.dynamics import (
     BodyMotion,
     StationModel,
-    _lift,
-    _vector,
     controls_vector,
     effective_windage,
     motion_from_state,
     site_wind_m_s,
     state_vector,
 )
+from sailopt.physics.inputs import checked_vector, common_kind
 from sailopt.physics.legs import leg_force_N
-from sailopt.physics.platform import PlatformGeometry, jacobian, leg_lengths_m
+from sailopt.physics.platform import jacobian
+from sailopt.physics.platform_geometry import PlatformGeometry, leg_lengths_m
 from sailopt.physics.rotations import downwind_unit_vector, rpy_from_rotation, tilt_rotation
 
 PLANAR_STATE_SIZE = 6
@@ -80,7 +80,7 @@ def planar_motion(alpha_rad: float, s) -> BodyMotion:
         p (m), R, v_p (m/s), ω (rad/s).
     """
     alpha = _check_alpha(alpha_rad)
-    s = _vector("s", s, PLANAR_STATE_SIZE)
+    s = checked_vector("s", s, PLANAR_STATE_SIZE)
     d, axis = _plane_axes(alpha)
     z_hat = np.array([0.0, 0.0, 1.0])
     p = s[0] * d + s[1] * z_hat
@@ -213,9 +213,9 @@ def planar_state_derivative(model: StationModel, alpha_rad: float, s, controls,
         ṡ (6).
     """
     alpha = _check_alpha(alpha_rad)
-    s, controls, V = _lift(_vector("s", s, PLANAR_STATE_SIZE),
-                           _vector("controls", controls, 7),
-                           _vector("wind_speed_m_s", wind_speed_m_s, 1))
+    s, controls, V = common_kind(checked_vector("s", s, PLANAR_STATE_SIZE),
+                                 checked_vector("controls", controls, 7),
+                                 checked_vector("wind_speed_m_s", wind_speed_m_s, 1))
     V = V[0]
     if not B.is_symbolic(V) and V < 0:
         raise ValueError(f"wind_speed_m_s must be >= 0 m/s, got {wind_speed_m_s!r}")

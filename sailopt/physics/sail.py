@@ -18,6 +18,7 @@ from types import MappingProxyType
 import numpy as np
 
 from sailopt import backend as bk
+from sailopt.physics.inputs import check_fraction, check_positive, finite_values
 
 # NACA 4-digit thickness envelope y_t/t = 5(0.2969√x − 0.1260x − 0.3516x² + 0.2843x³ − 0.1015x⁴)
 # (Abbott & von Doenhoff 1959, eq. 6.2); its maximum lies at x ≈ 0.30, the default crest.
@@ -46,36 +47,11 @@ AREA_KINDS = ("frontal", "planform")
 # --- validation (skipped for CasADi symbols, which carry no value) ----------------------------
 
 
-def _values(name, value):
-    arr = np.asarray(value, dtype=float)
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    return arr
-
-
-def _check_positive(name, value):
-    if bk.is_symbolic(value):
-        return
-    if np.any(_values(name, value) <= 0.0):
-        raise ValueError(f"{name} must be > 0, got {value!r}")
-
-
-def _check_fraction(name, value, *, open_low=True, open_high=True):
-    if bk.is_symbolic(value):
-        return
-    arr = _values(name, value)
-    low_bad = arr <= 0.0 if open_low else arr < 0.0
-    high_bad = arr >= 1.0 if open_high else arr > 1.0
-    if np.any(low_bad | high_bad):
-        low, high = "(0" if open_low else "[0", "1)" if open_high else "1]"
-        raise ValueError(f"{name} must lie in {low}, {high}, got {value!r}")
-
-
 def _check_diameters(outer_diameter_m, inner_diameter_m):
     if bk.is_symbolic(outer_diameter_m, inner_diameter_m):
         return
-    outer = _values("outer_diameter_m", outer_diameter_m)
-    inner = _values("inner_diameter_m", inner_diameter_m)
+    outer = finite_values("outer_diameter_m", outer_diameter_m)
+    inner = finite_values("inner_diameter_m", inner_diameter_m)
     if np.any(inner < 0.0):
         raise ValueError(f"inner_diameter_m must be >= 0, got {inner_diameter_m!r}")
     if np.any(outer <= inner):
@@ -170,7 +146,7 @@ def thickness_ratio(outer_diameter_m, inner_diameter_m, section_height_m):
     float, array or SX/MX
         h/c (dimensionless).
     """
-    _check_positive("section_height_m", section_height_m)
+    check_positive("section_height_m", section_height_m)
     return section_height_m / radial_chord_m(outer_diameter_m, inner_diameter_m)
 
 
@@ -192,8 +168,8 @@ def section_area_m2(outer_diameter_m, inner_diameter_m, section_height_m,
     float, array or SX/MX
         A_s in m².
     """
-    _check_positive("section_height_m", section_height_m)
-    _check_fraction("section_area_factor", section_area_factor, open_high=False)
+    check_positive("section_height_m", section_height_m)
+    check_fraction("section_area_factor", section_area_factor, open_high=False)
     return section_area_factor * radial_chord_m(outer_diameter_m, inner_diameter_m) \
         * section_height_m
 
@@ -217,7 +193,7 @@ def section_perimeter_m(outer_diameter_m, inner_diameter_m, section_height_m):
     float, array or SX/MX
         P in m.
     """
-    _check_positive("section_height_m", section_height_m)
+    check_positive("section_height_m", section_height_m)
     a = 0.5 * radial_chord_m(outer_diameter_m, inner_diameter_m)
     b = 0.5 * section_height_m
     return math.pi * (3.0 * (a + b) - bk.sqrt((3.0 * a + b) * (a + 3.0 * b)))
@@ -299,9 +275,9 @@ def frontal_area_m2(outer_diameter_m, inner_diameter_m, section_height_m, crest_
     float, array or SX/MX
         A_F in m².
     """
-    _check_positive("section_height_m", section_height_m)
-    _check_fraction("crest_position", crest_position)
-    _check_fraction("nose_fill_factor", nose_fill_factor, open_high=False)
+    check_positive("section_height_m", section_height_m)
+    check_fraction("crest_position", crest_position)
+    check_fraction("nose_fill_factor", nose_fill_factor, open_high=False)
     nose_m = crest_position * radial_chord_m(outer_diameter_m, inner_diameter_m)
     return section_height_m * (outer_diameter_m - 2.0 * nose_m * (1.0 - nose_fill_factor))
 
@@ -321,7 +297,7 @@ def crest_offset_m(outer_diameter_m, inner_diameter_m, crest_position=0.3):
     float, array or SX/MX
         s in m.
     """
-    _check_fraction("crest_position", crest_position)
+    check_fraction("crest_position", crest_position)
     return (1.0 - crest_position) * radial_chord_m(outer_diameter_m, inner_diameter_m)
 
 
@@ -344,9 +320,9 @@ def breakdown_angle_rad(section_height_m, inner_radius_m, crest_offset_m):
     float, array or SX/MX
         β_M in rad.
     """
-    _check_positive("section_height_m", section_height_m)
-    _check_positive("crest_offset_m", crest_offset_m)
-    if not bk.is_symbolic(inner_radius_m) and np.any(_values("inner_radius_m",
+    check_positive("section_height_m", section_height_m)
+    check_positive("crest_offset_m", crest_offset_m)
+    if not bk.is_symbolic(inner_radius_m) and np.any(finite_values("inner_radius_m",
                                                              inner_radius_m) < 0.0):
         raise ValueError(f"inner_radius_m must be >= 0, got {inner_radius_m!r}")
     return bk.arctan(section_height_m / (2.0 * (inner_radius_m + crest_offset_m)))
@@ -375,10 +351,10 @@ def sail_area_seed_m2(power_W, efficiency, air_density_kg_m3, wind_speed_m_s):
     float, array or SX/MX
         S in m².
     """
-    _check_positive("power_W", power_W)
-    _check_fraction("efficiency", efficiency, open_high=False)
-    _check_positive("air_density_kg_m3", air_density_kg_m3)
-    _check_positive("wind_speed_m_s", wind_speed_m_s)
+    check_positive("power_W", power_W)
+    check_fraction("efficiency", efficiency, open_high=False)
+    check_positive("air_density_kg_m3", air_density_kg_m3)
+    check_positive("wind_speed_m_s", wind_speed_m_s)
     return 2.0 * power_W / (efficiency * air_density_kg_m3 * wind_speed_m_s**3)
 
 
@@ -420,10 +396,10 @@ class TorusSail:
                 raise ValueError(f"{name} must be a real number, got {value!r}")
             object.__setattr__(self, name, float(value))
         _check_diameters(self.outer_diameter_m, self.inner_diameter_m)
-        _check_positive("section_height_m", self.section_height_m)
-        _check_fraction("crest_position", self.crest_position)
-        _check_fraction("section_area_factor", self.section_area_factor, open_high=False)
-        _check_fraction("nose_fill_factor", self.nose_fill_factor, open_high=False)
+        check_positive("section_height_m", self.section_height_m)
+        check_fraction("crest_position", self.crest_position)
+        check_fraction("section_area_factor", self.section_area_factor, open_high=False)
+        check_fraction("nose_fill_factor", self.nose_fill_factor, open_high=False)
         if self.section_height_m > self.radial_chord_m:
             raise ValueError(
                 f"section_height_m must not exceed the radial chord (D − d)/2 = "
@@ -535,7 +511,7 @@ class TorusSail:
         TorusSail
             The scaled sail.
         """
-        _check_positive("outer_diameter_m", outer_diameter_m)
+        check_positive("outer_diameter_m", outer_diameter_m)
         k = float(outer_diameter_m) / self.outer_diameter_m
         return replace(self, outer_diameter_m=float(outer_diameter_m),
                        inner_diameter_m=self.inner_diameter_m * k,
@@ -602,7 +578,7 @@ def outer_diameter_for_area_m(area_m2, proportions: TorusSail, area_kind: str = 
     float, array or SX/MX
         D in m.
     """
-    _check_positive("area_m2", area_m2)
+    check_positive("area_m2", area_m2)
     ref_area_m2 = proportions.area_m2(area_kind)
     return proportions.outer_diameter_m * bk.sqrt(area_m2 / ref_area_m2)
 
@@ -636,8 +612,8 @@ def split_into_sails(total_area_m2: float, max_outer_diameter_m: float,
     SailSplit
         The number of sails, the sail and the areas.
     """
-    _check_positive("total_area_m2", total_area_m2)
-    _check_positive("max_outer_diameter_m", max_outer_diameter_m)
+    check_positive("total_area_m2", total_area_m2)
+    check_positive("max_outer_diameter_m", max_outer_diameter_m)
     if not isinstance(proportions, TorusSail):
         raise ValueError(f"proportions must be a TorusSail, got {proportions!r}")
     if max_sails is not None and (isinstance(max_sails, bool) or not isinstance(max_sails, int)

@@ -41,6 +41,7 @@ import casadi as ca
 import numpy as np
 
 from sailopt import backend as bk
+from sailopt.physics.inputs import check_choice, check_positive_scalar, finite_scalar
 from sailopt.physics.sail import sail_area_seed_m2
 
 GRAVITY_M_S2 = 9.80665
@@ -67,26 +68,16 @@ AXES = ("world", "body")
 # --- validation helpers (skipped for CasADi symbols) ------------------------------------------
 
 
-def _finite(name, value) -> float:
-    arr = np.asarray(value.full() if isinstance(value, ca.DM) else value, dtype=float)
-    if arr.size != 1 or not np.isfinite(arr).all():
-        raise ValueError(f"{name} must be a finite scalar, got {value!r}")
-    return float(arr.ravel()[0])
+def check_working_body(body) -> None:
+    """Raise ValueError unless ``body`` is a :class:`SeedWorkingBody`.
 
-
-def _check_positive(name, value) -> None:
-    if not bk.is_symbolic(value) and _finite(name, value) <= 0.0:
-        raise ValueError(f"{name} must be > 0, got {value!r}")
-
-
-def _check_body(body) -> None:
+    Parameters
+    ----------
+    body : object
+        The working body a seed function was given.
+    """
     if not isinstance(body, SeedWorkingBody):
         raise ValueError(f"body must be a SeedWorkingBody, got {body!r}")
-
-
-def _check_choice(name, value, allowed) -> None:
-    if value not in allowed:
-        raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
 
 
 def _entries(name, vec, n):
@@ -107,7 +98,7 @@ def _entries(name, vec, n):
 
 def _scalar_angle(name, value):
     if not bk.is_symbolic(value):
-        _finite(name, value)
+        finite_scalar(name, value)
     return value
 
 
@@ -135,10 +126,10 @@ def rod_and_tip_mass_properties(mass_kg, mast_length_m, tip_mass_fraction=0.0):
     J_SX_kg_m2 : float or SX/MX
         J_SX in kg·m².
     """
-    _check_positive("mass_kg", mass_kg)
-    _check_positive("mast_length_m", mast_length_m)
+    check_positive_scalar("mass_kg", mass_kg)
+    check_positive_scalar("mast_length_m", mast_length_m)
     if not bk.is_symbolic(tip_mass_fraction):
-        f = _finite("tip_mass_fraction", tip_mass_fraction)
+        f = finite_scalar("tip_mass_fraction", tip_mass_fraction)
         if not 0.0 <= f <= 1.0:
             raise ValueError(f"tip_mass_fraction must lie in [0, 1], got {tip_mass_fraction!r}")
     f = tip_mass_fraction
@@ -238,9 +229,9 @@ def dynamic_force_N(body: SeedWorkingBody, v_W_m_s):
     float or SX/MX
         q S_P in N.
     """
-    _check_body(body)
+    check_working_body(body)
     if not bk.is_symbolic(v_W_m_s):
-        _finite("v_W_m_s", v_W_m_s)
+        finite_scalar("v_W_m_s", v_W_m_s)
     return 0.5 * body.air_density_kg_m3 * body.sail_area_m2 * v_W_m_s**2
 
 
@@ -317,7 +308,7 @@ def consistent_D(phi_rad, c_A, c_W, lever_OrOc_m, lever_OrOs_m, axes="body"):
     numpy.ndarray or casadi.SX/MX
         D (3).
     """
-    _check_choice("axes", axes, AXES)
+    check_choice("axes", axes, AXES)
     phi = _scalar_angle("phi_rad", phi_rad)
     return bk.vertcat(*_consistent_rows(phi, c_A, c_W, lever_OrOc_m, lever_OrOs_m, axes))
 
@@ -406,7 +397,7 @@ def seed000_state_derivative(X, R, body: SeedWorkingBody, v_W_m_s, stroke=+1):
     numpy.ndarray or casadi.SX/MX
         Ẋ (6) in (m/s, m/s, rad/s, m/s², m/s², rad/s²).
     """
-    _check_body(body)
+    check_working_body(body)
     _check_stroke(stroke)
     x = _entries("X", X, 6)
     r = _entries("R", R, 3)
@@ -442,7 +433,7 @@ def consistent_state_derivative(X, R, body: SeedWorkingBody, v_W_m_s):
     numpy.ndarray or casadi.SX/MX
         Ẋ (6), units as :func:`seed000_state_derivative`.
     """
-    _check_body(body)
+    check_working_body(body)
     x = _entries("X", X, 6)
     r = _entries("R", R, 3)
     q_s = dynamic_force_N(body, v_W_m_s)
@@ -523,7 +514,7 @@ def seed000_reactions(X1, X2dot, body: SeedWorkingBody, v_W_m_s, half_as_printed
     R_Y, R_Z, M_R : float or SX/MX
         In (N, N, N·m).
     """
-    _check_body(body)
+    check_working_body(body)
     phi = _entries("X1", X1, 3)[2]
     acc = _entries("X2dot", X2dot, 3)
     return _printed_reactions(phi, acc, body, dynamic_force_N(body, v_W_m_s), half_as_printed)
@@ -555,8 +546,8 @@ def consistent_reactions(X1, X2dot, body: SeedWorkingBody, v_W_m_s, axes="world"
     R_Y, R_Z, M_R : float or SX/MX
         In (N, N, N·m).
     """
-    _check_body(body)
-    _check_choice("axes", axes, AXES)
+    check_working_body(body)
+    check_choice("axes", axes, AXES)
     phi = _entries("X1", X1, 3)[2]
     acc = _entries("X2dot", X2dot, 3)
     return _consistent_reactions(phi, acc, body, dynamic_force_N(body, v_W_m_s), axes)
@@ -582,7 +573,7 @@ def seed000_operating_point(body: SeedWorkingBody, v_W_m_s, X2dot=(0.0, 0.0, 0.0
     R_Y, R_Z, M_R : float or SX/MX
         In (N, N, N·m).
     """
-    _check_body(body)
+    check_working_body(body)
     acc = _entries("X2dot", X2dot, 3)
     return _operating_point(acc, body, dynamic_force_N(body, v_W_m_s))
 
@@ -611,7 +602,7 @@ def seed000_reactions_tangent(phi_rad, body: SeedWorkingBody, v_W_m_s, X2dot=(0.
     R_Y, R_Z, M_R : float or SX/MX
         In (N, N, N·m).
     """
-    _check_body(body)
+    check_working_body(body)
     phi = _scalar_angle("phi_rad", phi_rad)
     acc = _entries("X2dot", X2dot, 3)
     return _tangent_reactions(phi, acc, body, dynamic_force_N(body, v_W_m_s))
@@ -644,8 +635,8 @@ def seed000_reaction_jacobian(body: SeedWorkingBody, v_W_m_s, at, X2dot=(0.0, 0.
     numpy.ndarray
         3×6; columns y, z in N/m (N·m/m), φ in N/rad, N·m/rad, rates per (m/s), per (rad/s).
     """
-    _check_body(body)
-    _check_choice("model", model, ("printed", "consistent"))
+    check_working_body(body)
+    check_choice("model", model, ("printed", "consistent"))
     at_values = _entries("at", at, 6)
     x = ca.SX.sym("X", 6)
     if model == "printed":
@@ -712,9 +703,9 @@ def seed000_fig4_maps(body: SeedWorkingBody, v_W_m_s, alphas_rad, phis_rad, mode
         ``M_R_on_Y01_Nm`` (d, e), the in-plane scalars ``R_Y_N``, ``R_Z_N``, ``M_R_Nm`` and the
         grids ``alpha_rad``, ``phi_rad``.
     """
-    _check_body(body)
-    _check_choice("model", model, MODELS)
-    _check_choice("accelerations", accelerations, ("quasi_static",))
+    check_working_body(body)
+    check_choice("model", model, MODELS)
+    check_choice("accelerations", accelerations, ("quasi_static",))
     alphas = _grid_axis("alphas_rad", alphas_rad)
     phis = _grid_axis("phis_rad", phis_rad)
     phi, alpha = np.meshgrid(phis, alphas, indexing="ij")
@@ -763,9 +754,9 @@ def seed000_swing_power_W(M_R_Nm, omega_rad_s=CLAIMED_OMEGA_RAD_S):
         P in W.
     """
     if not bk.is_symbolic(omega_rad_s):
-        _finite("omega_rad_s", omega_rad_s)
+        finite_scalar("omega_rad_s", omega_rad_s)
     if not bk.is_symbolic(M_R_Nm):
-        _finite("M_R_Nm", M_R_Nm)
+        finite_scalar("M_R_Nm", M_R_Nm)
     return M_R_Nm * omega_rad_s
 
 
@@ -812,12 +803,12 @@ def lever_needed_for_claim(body: SeedWorkingBody, v_W_m_s=FIG4_WIND_SPEED_M_S,
     float
         The field's value, in its own unit.
     """
-    _check_body(body)
-    _check_choice("field", field, LEVER_FIELDS)
-    _check_choice("model", model, MODELS)
-    _check_positive("omega_rad_s", omega_rad_s)
-    phi = _finite("phi_rad", phi_rad)
-    target_Nm = _finite("claimed_power_W", claimed_power_W) / float(omega_rad_s)
+    check_working_body(body)
+    check_choice("field", field, LEVER_FIELDS)
+    check_choice("model", model, MODELS)
+    check_positive_scalar("omega_rad_s", omega_rad_s)
+    phi = finite_scalar("phi_rad", phi_rad)
+    target_Nm = finite_scalar("claimed_power_W", claimed_power_W) / float(omega_rad_s)
     m0 = float(_moment_at(replace(body, **{field: 0.0}), v_W_m_s, phi, model))
     m1 = float(_moment_at(replace(body, **{field: 1.0}), v_W_m_s, phi, model))
     slope = m1 - m0

@@ -33,28 +33,14 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.optimize import brentq
 
 from sailopt import backend as bk
 from sailopt.errors import NotConvergedError
-from sailopt.physics.seed000 import SeedWorkingBody, _check_body, _check_choice, _finite
+from sailopt.physics.inputs import check_choice, finite_scalar, nonnegative_scalar, positive_scalar
+from sailopt.physics.seed000 import SeedWorkingBody, check_working_body
 
 STAGE_MODELS = ("printed", "consistent")
 FIRST_STAGE_REACTIONS = ("weight", "uniform_acceleration")
-
-
-def _nonnegative(name, value) -> float:
-    x = _finite(name, value)
-    if x < 0.0:
-        raise ValueError(f"{name} must be >= 0, got {value!r}")
-    return x
-
-
-def _positive(name, value) -> float:
-    x = _finite(name, value)
-    if x <= 0.0:
-        raise ValueError(f"{name} must be > 0, got {value!r}")
-    return x
 
 
 def _steps(n_steps) -> int:
@@ -79,7 +65,7 @@ def seed001_A1(body: SeedWorkingBody) -> float:
     float
         A1 in N·s²/m².
     """
-    _check_body(body)
+    check_working_body(body)
     return body.c_A * 0.5 * body.air_density_kg_m3 * body.sail_area_m2
 
 
@@ -184,14 +170,14 @@ def seed001_first_stage(body: SeedWorkingBody, v_W_m_s, T1_s, n_steps,
     FirstStageResult
         The stage.
     """
-    _check_body(body)
-    v_w = _positive("v_W_m_s", v_W_m_s)
-    t1 = _positive("T1_s", T1_s)
+    check_working_body(body)
+    v_w = positive_scalar("v_W_m_s", v_W_m_s)
+    t1 = positive_scalar("T1_s", T1_s)
     n = _steps(n_steps)
     dt = t1 / n
     accel = v_w / t1
     if isinstance(reaction, str):
-        _check_choice("reaction", reaction, FIRST_STAGE_REACTIONS)
+        check_choice("reaction", reaction, FIRST_STAGE_REACTIONS)
         given = np.full(n, body.weight_N)
         name = reaction
     else:
@@ -221,7 +207,7 @@ def seed001_first_stage(body: SeedWorkingBody, v_W_m_s, T1_s, n_steps,
 
 
 def _coefficients(model, b, c, G, R):
-    _check_choice("model", model, STAGE_MODELS)
+    check_choice("model", model, STAGE_MODELS)
     if model == "consistent":
         return b, c, G - R
     return -b, -c, -(G - R)
@@ -254,7 +240,7 @@ def seed001_stage2_acceleration_m_s2(body: SeedWorkingBody, z_m, zdot_m_s, h_m, 
     float
         z̈ in m/s².
     """
-    _check_body(body)
+    check_working_body(body)
     beta, kappa, f0 = _coefficients(model, b_N_s_m, c_N_m, body.weight_N, R_nZ_N)
     return -(beta * zdot_m_s + kappa * (z_m - h_m) + f0) / body.mass_kg
 
@@ -280,9 +266,9 @@ def seed001_stage2_characteristic_roots(body: SeedWorkingBody, c_N_m, b_N_s_m,
     numpy.ndarray
         The two roots in 1/s.
     """
-    _check_body(body)
-    beta, kappa, _ = _coefficients(model, _nonnegative("b_N_s_m", b_N_s_m),
-                                   _nonnegative("c_N_m", c_N_m), 0.0, 0.0)
+    check_working_body(body)
+    beta, kappa, _ = _coefficients(model, nonnegative_scalar("b_N_s_m", b_N_s_m),
+                                   nonnegative_scalar("c_N_m", c_N_m), 0.0, 0.0)
     return np.roots([body.mass_kg, beta, kappa])
 
 
@@ -322,7 +308,7 @@ class StageResult:
 
 def _horizon_s(body, b, c, t_max_s):
     if t_max_s is not None:
-        return _positive("t_max_s", t_max_s)
+        return positive_scalar("t_max_s", t_max_s)
     if c > 0.0:
         return 4.0 * math.pi * math.sqrt(body.mass_kg / c)  # two undamped periods
     if b > 0.0:
@@ -355,8 +341,8 @@ def _linear_stage(body, model, b, c, R, h, z0, v0, t_max, event_kind, equation):
 
 
 def _stage_inputs(c_N_m, b_N_s_m, R_N, h_m):
-    return (_nonnegative("c_N_m", c_N_m), _nonnegative("b_N_s_m", b_N_s_m), _finite("R_N", R_N),
-            _finite("h_m", h_m))
+    return (nonnegative_scalar("c_N_m", c_N_m), nonnegative_scalar("b_N_s_m", b_N_s_m),
+            finite_scalar("R_N", R_N), finite_scalar("h_m", h_m))
 
 
 def seed001_stage2(body: SeedWorkingBody, v0_m_s, h_m, c_N_m, b_N_s_m, R_nZ_N,
@@ -387,9 +373,9 @@ def seed001_stage2(body: SeedWorkingBody, v0_m_s, h_m, c_N_m, b_N_s_m, R_nZ_N,
     StageResult
         The stage.
     """
-    _check_body(body)
+    check_working_body(body)
     c, b, r, h = _stage_inputs(c_N_m, b_N_s_m, R_nZ_N, h_m)
-    v0 = _positive("v0_m_s", v0_m_s)
+    v0 = positive_scalar("v0_m_s", v0_m_s)
     return _linear_stage(body, model, b, c, r, h, h, v0, _horizon_s(body, b, c, t_max_s),
                          "turnaround", f"stage 2 (eq. 7, {model})")
 
@@ -421,9 +407,9 @@ def seed001_stage3(body: SeedWorkingBody, z_turn_m, h_m, c_N_m, b_N_s_m, R_Z_N,
     StageResult
         The stage.
     """
-    _check_body(body)
+    check_working_body(body)
     c, b, r, h = _stage_inputs(c_N_m, b_N_s_m, R_Z_N, h_m)
-    z_turn = _finite("z_turn_m", z_turn_m)
+    z_turn = finite_scalar("z_turn_m", z_turn_m)
     if z_turn <= h:
         raise ValueError(f"z_turn_m must exceed h_m={h!r}, got {z_turn_m!r}")
     return _linear_stage(body, model, b, c, r, h, z_turn, 0.0, _horizon_s(body, b, c, t_max_s),
@@ -451,10 +437,10 @@ def seed001_stage4(body: SeedWorkingBody, v3_m_s, h_m):
     R_Z_N : float or SX/MX
         R_Z = G + M z̈ in N.
     """
-    _check_body(body)
+    check_working_body(body)
     if not bk.is_symbolic(h_m):
-        _positive("h_m", h_m)
-    if not bk.is_symbolic(v3_m_s) and _finite("v3_m_s", v3_m_s) == 0.0:
+        positive_scalar("h_m", h_m)
+    if not bk.is_symbolic(v3_m_s) and finite_scalar("v3_m_s", v3_m_s) == 0.0:
         raise ValueError("v3_m_s must be non-zero: stage 4 starts moving")
     accel = v3_m_s**2 / (2.0 * h_m)
     return accel, 2.0 * h_m / bk.fabs(v3_m_s), body.weight_N + body.mass_kg * accel
@@ -538,12 +524,12 @@ def seed001_cyclogram(body: SeedWorkingBody, v_W_m_s, H_s, c_N_m, b_N_s_m=0.0, n
     CyclogramResult
         The stages.
     """
-    _check_body(body)
-    _check_choice("model", model, STAGE_MODELS)
-    t1 = 0.5 * _positive("H_s", H_s)
+    check_working_body(body)
+    check_choice("model", model, STAGE_MODELS)
+    t1 = 0.5 * positive_scalar("H_s", H_s)
     s1 = seed001_first_stage(body, v_W_m_s, t1, n_steps, reaction)
     h = float(s1.z_m[-1])
-    r_return = body.weight_N if R_Z_return_N is None else _finite("R_Z_return_N", R_Z_return_N)
+    r_return = body.weight_N if R_Z_return_N is None else finite_scalar("R_Z_return_N", R_Z_return_N)
     s2 = seed001_stage2(body, s1.v_m_s[-1], h, c_N_m, b_N_s_m, s1.R_nZ_N, model, t_max_s)
 
     def partial(s3, note):
@@ -558,137 +544,3 @@ def seed001_cyclogram(body: SeedWorkingBody, v_W_m_s, H_s, c_N_m, b_N_s_m=0.0, n
     accel, t4, r4 = seed001_stage4(body, s3.v_end_m_s, h)
     return CyclogramResult(model, t1, h, s1, s2, s3, float(accel), float(t4), float(r4), True,
                            t1 + s2.T_s + s3.T_s + float(t4), "returned to the start")
-
-
-# --- the iteration on c --------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class ElasticCoefficientResult:
-    """c (N/m) whose stage 2 ends at zero speed after the stroke h_C.
-
-    Only converged results are returned.
-
-    Parameters
-    ----------
-    c_N_m : float
-        c in N/m.
-    stroke_m : float
-        The stroke reached in m.
-    T2_s : float
-        The stage-2 time in s.
-    iterations : int
-        brentq's count.
-    converged : bool
-        True.
-    bracket_N_m : tuple of float
-        The bracket used, in N/m.
-    """
-
-    c_N_m: float
-    stroke_m: float
-    T2_s: float
-    iterations: int
-    converged: bool
-    bracket_N_m: tuple[float, float]
-
-
-def seed001_elastic_coefficient(body: SeedWorkingBody, v_W_m_s, H_s, stroke_m, b_N_s_m=0.0,
-                                n_steps=200, model="consistent", reaction="weight",
-                                c_bracket_N_m=None, max_expansions=15,
-                                rtol=1e-10) -> ElasticCoefficientResult:
-    """The paper's iteration on the elastic coefficient (§4).
-
-    The softest c (N/m) for which stage 2 stops exactly after ``stroke_m`` = h_C (m), by brentq on
-    h_C(c) − stroke.  Bracket: given, or grown by factors of 4 from the b = 0, R = G estimate
-    c0 = M v1²/h_C².  Raises NotConvergedError when no c brackets the stroke (the printed eq. 7
-    never stops; with damping b no c ≥ 0 reaches a stroke beyond ≈ M v1/b) or brentq fails.
-
-    Parameters
-    ----------
-    body : SeedWorkingBody
-        The working body.
-    v_W_m_s : float
-        v_W in m/s.
-    H_s : float
-        H in s.
-    stroke_m : float
-        h_C in m.
-    b_N_s_m : float, optional
-        Damper b in N·s/m.
-    n_steps : int, optional
-        Stage-1 steps.
-    model : str, optional
-        "consistent" (default) or "printed".
-    reaction : str, float or array_like, optional
-        Stage 1's R_iZ.
-    c_bracket_N_m : tuple of float, optional
-        A bracket in N/m.
-    max_expansions : int, optional
-        Bracket growth steps.
-    rtol : float, optional
-        brentq's relative tolerance.
-
-    Returns
-    -------
-    ElasticCoefficientResult
-        c and the stroke it reaches.
-    """
-    _check_body(body)
-    _check_choice("model", model, STAGE_MODELS)
-    stroke = _positive("stroke_m", stroke_m)
-    b = _nonnegative("b_N_s_m", b_N_s_m)
-    s1 = seed001_first_stage(body, v_W_m_s, 0.5 * _positive("H_s", H_s), n_steps, reaction)
-    v1, h, r = float(s1.v_m_s[-1]), float(s1.z_m[-1]), s1.R_nZ_N
-    if v1 <= 0.0:
-        raise ValueError(f"stage 1 ends with speed {v1!r} m/s; stage 2 needs an upward speed")
-    what = f"seed 001 elastic coefficient ({model} eq. 7)"
-
-    def excess_m(c):
-        s2 = seed001_stage2(body, v1, h, c, b, r, model)
-        return (s2.z_end_m - h - stroke) if s2.ended else math.inf
-
-    lo, hi = _bracket(excess_m, body.mass_kg * v1**2 / stroke**2, c_bracket_N_m, max_expansions,
-                      what, stroke)
-    # a soft end that never turns (inf) becomes a large finite value: brentq then bisects
-    finite = 10.0 * stroke
-
-    def objective(c):
-        e = excess_m(c)
-        return finite if math.isinf(e) else e
-
-    root, info = brentq(objective, lo, hi, rtol=rtol, xtol=1e-14 * hi, full_output=True,
-                        disp=False)
-    s2 = seed001_stage2(body, v1, h, root, b, r, model)
-    if not info.converged or not s2.ended or abs(s2.z_end_m - h - stroke) > 1e-6 * stroke:
-        raise NotConvergedError(what, info.flag, f"c = {root!r} N/m gives stroke "
-                                f"{s2.z_end_m - h!r} m for a target of {stroke!r} m")
-    return ElasticCoefficientResult(c_N_m=float(root), stroke_m=float(s2.z_end_m - h),
-                                    T2_s=s2.T_s, iterations=int(info.iterations),
-                                    converged=True, bracket_N_m=(float(lo), float(hi)))
-
-
-def _bracket(excess_m, c0, given, max_expansions, what, stroke):
-    """(lo, hi) with excess(lo) > 0 ≥ excess(hi): h_C(c) falls as c grows."""
-    if given is not None:
-        lo, hi = (_positive("c_bracket_N_m[0]", given[0]), _positive("c_bracket_N_m[1]", given[1]))
-        if lo >= hi:
-            raise ValueError(f"c_bracket_N_m must be increasing, got {given!r}")
-        if not (excess_m(lo) > 0.0 >= excess_m(hi)):
-            raise NotConvergedError(what, "no bracket", f"c in [{lo}, {hi}] N/m does not "
-                                    f"bracket the stroke {stroke} m")
-        return lo, hi
-    lo = hi = c0
-    if excess_m(c0) > 0.0:
-        for _ in range(max_expansions):
-            lo, hi = hi, hi * 4.0
-            if excess_m(hi) <= 0.0:
-                return lo, hi
-    else:
-        for _ in range(max_expansions):
-            lo, hi = lo / 4.0, lo
-            if excess_m(lo) > 0.0:
-                return lo, hi
-    raise NotConvergedError(what, "no bracket", f"no c in [{c0 / 4**max_expansions:.3g}, "
-                            f"{c0 * 4**max_expansions:.3g}] N/m stops stage 2 at the stroke "
-                            f"{stroke} m")

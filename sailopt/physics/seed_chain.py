@@ -8,7 +8,7 @@ import casadi as ca
 import numpy as np
 
 from sailopt.backend import is_symbolic
-from sailopt.physics.platform import PlatformGeometry
+from sailopt.physics.platform_geometry import PlatformGeometry
 from sailopt.physics.rotations import homogeneous, rot_x, rot_z, translation
 
 

@@ -43,12 +43,10 @@ from sailopt.physics.seed000 import (
 )
 from sailopt.physics.seed001 import (
     CyclogramResult,
-    ElasticCoefficientResult,
     FirstStageResult,
     StageResult,
     seed001_A1,
     seed001_cyclogram,
-    seed001_elastic_coefficient,
     seed001_first_stage,
     seed001_lift_N,
     seed001_stage2,
@@ -58,6 +56,7 @@ from sailopt.physics.seed001 import (
     seed001_stage4,
     seed001_velocity_increment_m_s,
 )
+from sailopt.physics.seed001_elastic import ElasticCoefficientResult, seed001_elastic_coefficient
 
 __all__ = [
     "CLAIMED_OMEGA_RAD_S", "CLAIMED_SWING_POWER_W", "FIG4_MASS_KG", "FIG4_MAST_LENGTH_M",

@@ -44,7 +44,8 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import backend as B
-from .platform import PlatformGeometry, leg_length_changes_m, tilt_pose
+from .platform import tilt_pose
+from .platform_geometry import PlatformGeometry, leg_length_changes_m
 
 # Relative size |Σ Δl| / Σ |Δl| below which the common-preload form of eq. 20 counts as having
 # no solution: l_c ∝ 1/ΣΔl is then dominated by second-order geometry, not by the physics.

@@ -28,13 +28,13 @@ from sailopt.physics.dynamics import (
     STATE_SIZE,
     BodyMotion,
     StationModel,
-    _vector,
     body_loads,
     leg_state,
     mass_centre_arm_m,
     mass_matrix,
     motion_from_state,
 )
+from sailopt.physics.inputs import checked_vector
 from sailopt.physics.platform import stiffness_matrix
 from sailopt.physics.rotations import rotation_from_rotation_vector, rpy_from_rotation, skew
 
@@ -126,9 +126,9 @@ def perturbed_state(x, delta_twist, velocity=(0.0,) * 6) -> np.ndarray:
     numpy.ndarray
         The 12-state (SI).
     """
-    x = _vector("x", x, STATE_SIZE)
-    dx = _vector("delta_twist", delta_twist, 6)
-    vel = _vector("velocity", velocity, 6)
+    x = checked_vector("x", x, STATE_SIZE)
+    dx = checked_vector("delta_twist", delta_twist, 6)
+    vel = checked_vector("velocity", velocity, 6)
     R = rotation_from_rotation_vector(dx[3:]) @ motion_from_state(x).R
     return np.concatenate([x[:3] + dx[:3], rpy_from_rotation(R), vel])
 
@@ -176,9 +176,9 @@ def linearize(model: StationModel, x_eq, controls, wind=(0.0, 0.0)) -> Lineariza
     Linearization
         M, K, C and the modes.
     """
-    x_eq = _vector("x_eq", x_eq, STATE_SIZE)
-    controls = _vector("controls", controls, 7)
-    wind = _vector("wind", wind, 2)
+    x_eq = checked_vector("x_eq", x_eq, STATE_SIZE)
+    controls = checked_vector("controls", controls, 7)
+    wind = checked_vector("wind", wind, 2)
     R0 = motion_from_state(x_eq).R
     dx = ca.SX.sym("dx", 6)
     vel = ca.SX.sym("vel", 6)
@@ -234,7 +234,7 @@ def platform_stiffness(model: StationModel, x_eq, preloads_m=0.0) -> np.ndarray:
     numpy.ndarray
         K (6×6; N/m, N/rad, N·m/m, N·m/rad).
     """
-    x_eq = _vector("x_eq", x_eq, STATE_SIZE)
+    x_eq = checked_vector("x_eq", x_eq, STATE_SIZE)
     at_rest = np.concatenate([x_eq[:6], np.zeros(6)])
     motion = motion_from_state(at_rest)
     forces = leg_state(model, at_rest, preloads_m).forces_N

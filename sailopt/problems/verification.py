@@ -47,8 +47,8 @@ import numpy as np
 
 from sailopt import backend as B
 from sailopt.errors import NotConvergedError
+from sailopt.physics import iec_wind
 from sailopt.physics import platform as pf
-from sailopt.physics import wind as windmod
 from sailopt.physics.dynamics import (
     STATE_SIZE,
     StationModel,
@@ -466,11 +466,11 @@ def turbulent_record(duration_s: float, step_s: float, mean_m_s: float, hub_heig
     """IEC 61400-1 NTM longitudinal wind (m/s) at every step time of a ``duration_s`` (s) run: the
     Kaimal spectrum at the hub height (m) with σ_1 of the turbulence category, seeded; floored
     at 0 m/s."""
-    sigma = float(windmod.normal_turbulence_sigma1_iec61400_1(
-        mean_m_s, windmod.turbulence_category_iref(category)))
-    length = float(windmod.kaimal_length_scale_m(hub_height_m, "u"))
+    sigma = float(iec_wind.normal_turbulence_sigma1_iec61400_1(
+        mean_m_s, iec_wind.turbulence_category_iref(category)))
+    length = float(iec_wind.kaimal_length_scale_m(hub_height_m, "u"))
     n = int(round(duration_s / step_s))
-    _, u = windmod.kaimal_time_series((n + 1) * step_s, step_s, mean_m_s, sigma, length, seed)
+    _, u = iec_wind.kaimal_time_series((n + 1) * step_s, step_s, mean_m_s, sigma, length, seed)
     return np.maximum(np.asarray(u)[: n + 1], 0.0)
 
 
@@ -480,15 +480,15 @@ def gust_record(duration_s: float, step_s: float, mean_m_s: float, hub_height_m:
     """The IEC 61400-1 extreme operating gust (m/s) at every step time, starting at
     ``gust_start_s`` (s), with V_e1 of the IEC 61400-2 class at the hub height (m) and the sail's
     outer diameter (m) as the rotor diameter."""
-    sigma = float(windmod.normal_turbulence_sigma1_iec61400_1(
-        mean_m_s, windmod.turbulence_category_iref(category)))
-    cls = windmod.iec61400_2_class(iec_class)
-    ve1 = float(windmod.extreme_wind_ve1_m_s(cls, hub_height_m, hub_height_m))
+    sigma = float(iec_wind.normal_turbulence_sigma1_iec61400_1(
+        mean_m_s, iec_wind.turbulence_category_iref(category)))
+    cls = iec_wind.iec61400_2_class(iec_class)
+    ve1 = float(iec_wind.extreme_wind_ve1_m_s(cls, hub_height_m, hub_height_m))
     n = int(round(duration_s / step_s))
     tau = np.clip(np.arange(n + 1) * step_s - gust_start_s, 0.0, None)
-    return np.asarray(windmod.extreme_operating_gust(
+    return np.asarray(iec_wind.extreme_operating_gust(
         tau, mean_m_s, sigma, ve1, sail_diameter_m,
-        float(windmod.turbulence_scale_m(hub_height_m))), dtype=float)
+        float(iec_wind.turbulence_scale_m(hub_height_m))), dtype=float)
 
 
 # --- the criteria -----------------------------------------------------------------------------

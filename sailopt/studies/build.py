@@ -14,7 +14,7 @@ from ..config.site import SiteConfig
 from ..config.station import AeroConfig, PlatformConfig, SailConfig
 from ..errors import StudyInputError
 from ..physics import aero, sail, wind
-from ..physics.platform import PlatformGeometry
+from ..physics.platform_geometry import PlatformGeometry
 
 
 @contextmanager

@@ -13,17 +13,19 @@ import numpy as np
 
 from ..errors import StudyInputError
 from ..physics.platform import (
-    LOWER_LABELS,
     SINGULAR_CONDITION_LIMIT,
+    condition_number,
+    leg_forces_N,
+    translational_and_rotational_condition,
+)
+from ..physics.platform_geometry import (
+    LOWER_LABELS,
     UPPER_LABELS,
     PlatformGeometry,
     SingularPoseError,
-    condition_number,
     direction_cosine_angles_rad,
-    leg_forces_N,
     leg_lengths_m,
     leg_unit_vectors,
-    translational_and_rotational_condition,
     upper_nodes_world,
 )
 from ..physics.rotations import rotation_from_rpy

@@ -59,7 +59,7 @@ def test_singular_pose_in_sizing_fails_the_constraint():
 def test_infeasible_qp_request_is_flagged_not_raised():
     """A return moment far beyond what the preload stroke can give: least-violation answer with
     the infeasible status, inside the box."""
-    from sailopt.physics.platform import PlatformGeometry
+    from sailopt.physics.platform_geometry import PlatformGeometry
     from sailopt.problems.preload import PreloadQPConfig, PreloadQPFast, build_preload_qp
 
     geom = PlatformGeometry.octahedral(1.2, 2.0, 1.0)

@@ -63,7 +63,8 @@ def test_result_contract(seed_result):
 def test_statics_of_every_pose_balance(seed_result):
     """Each row's leg forces satisfy Σ f_i u_i + F = 0 (seed 000 eq. 18, force part): checked
     from the CSV alone with the leg directions rebuilt from the pose."""
-    from sailopt.physics.platform import leg_unit_vectors, tilt_pose
+    from sailopt.physics.platform import tilt_pose
+    from sailopt.physics.platform_geometry import leg_unit_vectors
     from sailopt.studies.build import platform_geometry
 
     out, _ = seed_result

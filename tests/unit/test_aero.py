@@ -9,8 +9,9 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from sailopt.physics import aero
-from sailopt.physics.aero import PolarTable, RingWingAero, SeedConstantAero
+from sailopt.physics import aero, polar_table
+from sailopt.physics.aero import RingWingAero, SeedConstantAero
+from sailopt.physics.polar_table import PolarTable
 from sailopt.physics.sail import TUNNEL_MODELS
 
 BETA = math.radians(10.0)
@@ -127,7 +128,7 @@ def test_seed_constant_model():
 
 
 def test_every_model_follows_the_protocol():
-    table = aero.example_polar()
+    table = polar_table.example_polar()
     for model in (RingWingAero(), SeedConstantAero(1.0, 0.3), table):
         assert isinstance(model, aero.AeroModel)
         assert model.reference_area_kind in aero.REFERENCE_AREA_KINDS
@@ -173,7 +174,7 @@ def test_polar_round_trip(tmp_path):
     them within 2e-7 (cubic spline error ≈ (5/384) h⁴ max|f⁗| ≈ 3e-8 at h = 1°, larger at the
     ends); its derivative is continuous across the nodes and equals the analytic one to 1e-4."""
     degrees = np.arange(-20.0, 20.5, 1.0)
-    path = write(tmp_path, aero.polar_csv_text(SmoothPolar(), degrees, note="test"))
+    path = write(tmp_path, polar_table.polar_csv_text(SmoothPolar(), degrees, note="test"))
     table = PolarTable.from_csv(path)
     assert table.reference_area_kind == "frontal"
     nodes = np.radians(degrees)
@@ -198,7 +199,7 @@ def test_polar_round_trip(tmp_path):
 
 
 def test_polar_symbolic_matches_float_and_vector_symbols(tmp_path):
-    table = aero.example_polar()
+    table = polar_table.example_polar()
     x = ca.SX.sym("x", 3)
     lift, drag = table.coefficients(x)
     assert lift.shape == (3, 1)
@@ -212,7 +213,7 @@ def test_polar_symbolic_matches_float_and_vector_symbols(tmp_path):
 
 def test_example_polar_is_the_smooth_model():
     """The shipped CSV is RingWingAero() sampled every degree (its header says so)."""
-    table = aero.example_polar()
+    table = polar_table.example_polar()
     assert table.reference_area_kind == "planform"
     lift, drag = RingWingAero().coefficients(table.incidence_rad)
     np.testing.assert_allclose(table.c_lift, lift, rtol=0, atol=1e-13)
@@ -262,7 +263,7 @@ def test_binary_garbage_and_oversize_files_are_rejected(tmp_path):
     nul = write(tmp_path, b"incidence_deg,c_A,c_W\n0,0\x00,0\n", name="nul.csv", mode="wb")
     with pytest.raises(ValueError, match="nul.csv: line 2"):
         PolarTable.from_csv(nul, reference_area_kind="planform")
-    big = write(tmp_path, "#" * (aero.POLAR_MAX_BYTES + 1), name="big.csv")
+    big = write(tmp_path, "#" * (polar_table.POLAR_MAX_BYTES + 1), name="big.csv")
     with pytest.raises(ValueError, match="big.csv.*bytes"):
         PolarTable.from_csv(big, reference_area_kind="planform")
     many = "incidence_deg,c_A,c_W\n" + "".join(f"{k * 0.01},0,0\n" for k in range(10_001))

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from sailopt.bench.simulation import benchmark_station
-from sailopt.physics import wind as W
+from sailopt.physics import iec_wind
 from sailopt.problems.closed_loop import ClosedLoop, TiltGuard, wind_plane_tilt
 from sailopt.problems.preload import DEFAULT_PRESCRIBED, PreloadQPConfig
 from sailopt.problems.simulation import StationSimulator, in_phase_windage_law, static_equilibrium
@@ -33,9 +33,9 @@ def loop():
 
 def _turbulence(mean, seconds, seed):
     n = int(round(seconds / STEP))
-    sigma = float(W.normal_turbulence_sigma1_iec61400_1(mean, W.turbulence_category_iref("B")))
-    _, u = W.kaimal_time_series(seconds + STEP, STEP, mean, sigma,
-                                float(W.kaimal_length_scale_m(11.0, "u")), seed)
+    sigma = float(iec_wind.normal_turbulence_sigma1_iec61400_1(mean, iec_wind.turbulence_category_iref("B")))
+    _, u = iec_wind.kaimal_time_series(seconds + STEP, STEP, mean, sigma,
+                                float(iec_wind.kaimal_length_scale_m(11.0, "u")), seed)
     return n, u[: n + 1].clip(min=0.0)
 
 

@@ -23,10 +23,12 @@ import sailopt  # noqa: E402
 
 CONVERTED = (
     "sailopt.api", "sailopt.backend", "sailopt.errors",
-    "sailopt.physics.body", "sailopt.physics.dynamics", "sailopt.physics.legs",
+    "sailopt.physics.body", "sailopt.physics.dynamics", "sailopt.physics.iec_wind",
+    "sailopt.physics.inputs", "sailopt.physics.legs", "sailopt.physics.platform_geometry",
     "sailopt.physics.limits", "sailopt.physics.planar", "sailopt.physics.platform",
     "sailopt.physics.platform_symmetry", "sailopt.physics.rotations", "sailopt.physics.sail",
-    "sailopt.physics.seed000", "sailopt.physics.seed001", "sailopt.physics.seed_chain",
+    "sailopt.physics.seed000", "sailopt.physics.seed001", "sailopt.physics.seed001_elastic",
+    "sailopt.physics.seed_chain",
     "sailopt.physics.springs", "sailopt.physics.station",
     "sailopt.physics.wind",
     "sailopt.problems.audit", "sailopt.problems.jit", "sailopt.problems.linearize",

@@ -13,7 +13,7 @@ from sailopt.physics import planar as P
 from sailopt.physics.aero import RingWingAero, SeedConstantAero
 from sailopt.physics.body import GRAVITY_M_S2, MassProperties
 from sailopt.physics.legs import LegModel
-from sailopt.physics.platform import PlatformGeometry
+from sailopt.physics.platform_geometry import PlatformGeometry
 from sailopt.physics.rotations import rotation_from_rpy, skew, tilt_rotation
 
 RHO = 1.225

@@ -5,24 +5,26 @@ import numpy as np
 import pytest
 
 from sailopt.physics.platform import (
-    DEFAULT_LEGS,
-    PlatformGeometry,
-    SingularPoseError,
     check_leg_limits,
     condition_number,
-    direction_cosine_angles_rad,
     global_conditioning_index,
     jacobian,
     leg_forces_N,
-    leg_length_changes_m,
-    leg_lengths_m,
-    leg_unit_vectors,
     leg_wrench_N,
     octahedral_singular_yaw_rad,
     sample_tilt_workspace,
     stiffness_matrix,
     tilt_pose,
     translational_and_rotational_condition,
+)
+from sailopt.physics.platform_geometry import (
+    DEFAULT_LEGS,
+    PlatformGeometry,
+    SingularPoseError,
+    direction_cosine_angles_rad,
+    leg_length_changes_m,
+    leg_lengths_m,
+    leg_unit_vectors,
     upper_nodes_world,
 )
 from sailopt.physics.rotations import (

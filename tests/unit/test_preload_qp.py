@@ -6,13 +6,8 @@ import numpy as np
 import pytest
 
 from sailopt.bench.preload import bench_preload_qp
-from sailopt.physics.platform import (
-    PlatformGeometry,
-    jacobian,
-    leg_wrench_N,
-    octahedral_singular_yaw_rad,
-    tilt_pose,
-)
+from sailopt.physics.platform import jacobian, leg_wrench_N, octahedral_singular_yaw_rad, tilt_pose
+from sailopt.physics.platform_geometry import PlatformGeometry
 from sailopt.physics.rotations import rot_z
 from sailopt.problems.preload import (
     INFEASIBLE,

@@ -14,7 +14,7 @@ from sailopt.physics.aero import RingWingAero, SeedConstantAero
 from sailopt.physics.body import GRAVITY_M_S2, MassProperties
 from sailopt.physics.legs import LegModel
 from sailopt.physics.limits import drag_device_power_coefficient_max, wind_power_W
-from sailopt.physics.platform import PlatformGeometry
+from sailopt.physics.platform_geometry import PlatformGeometry
 from sailopt.physics.rotations import tilt_rotation
 from sailopt.problems import linearize as LZ
 from sailopt.problems import simulation as S

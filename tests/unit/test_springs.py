@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from sailopt.physics.legs import LegModel, leg_potential_J, spring_force_N
-from sailopt.physics.platform import PlatformGeometry
+from sailopt.physics.platform_geometry import PlatformGeometry
 from sailopt.physics.springs import (
     actuator_force_N,
     external_moment_Nm,

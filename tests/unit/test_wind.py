@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from scipy import integrate
 
+from sailopt.physics import iec_wind
 from sailopt.physics import wind as w
 
 X = ca.SX.sym("x")
@@ -272,43 +273,43 @@ def test_aep_rejects_bad_bins():
     ("name", "v_ref"), [("I", 50.0), ("II", 42.5), ("III", 37.5), ("IV", 30.0)])
 def test_iec61400_2_class_table(name, v_ref):
     """Table 1: V_ref by class, V_ave = 0.2 V_ref, I_15 = 0.18, a = 2."""
-    cls = w.iec61400_2_class(name)
+    cls = iec_wind.iec61400_2_class(name)
     assert (cls.v_ref_m_s, cls.v_ave_m_s, cls.turbulence_I15, cls.turbulence_a) == pytest.approx(
         (v_ref, 0.2 * v_ref, 0.18, 2.0))
 
 
 def test_iec61400_2_unknown_class_and_custom_class():
     with pytest.raises(ValueError, match=r"\['I', 'II', 'III', 'IV'\]"):
-        w.iec61400_2_class("V")
-    site = w.IEC61400_2Class(name="S", v_ref_m_s=35.0, v_ave_m_s=5.0, turbulence_I15=0.2)
+        iec_wind.iec61400_2_class("V")
+    site = iec_wind.IEC61400_2Class(name="S", v_ref_m_s=35.0, v_ave_m_s=5.0, turbulence_I15=0.2)
     assert site.turbulence_a == 2.0
     with pytest.raises(ValueError, match="v_ave_m_s"):
-        w.IEC61400_2Class(name="S", v_ref_m_s=35.0, v_ave_m_s=40.0)
+        iec_wind.IEC61400_2Class(name="S", v_ref_m_s=35.0, v_ave_m_s=40.0)
     with pytest.raises(ValueError, match="turbulence_I15"):
-        w.IEC61400_2Class(name="S", v_ref_m_s=35.0, v_ave_m_s=5.0, turbulence_I15=-0.1)
+        iec_wind.IEC61400_2Class(name="S", v_ref_m_s=35.0, v_ave_m_s=5.0, turbulence_I15=-0.1)
 
 
 def test_extreme_winds_iec61400_2():
     """V_e50 = 1.4 V_ref (z/z_hub)^0.11: 70 m/s at hub for class I, ×2^0.11 at twice the height;
     V_e1 = 0.75 V_e50."""
-    cls = w.iec61400_2_class("I")
-    assert w.extreme_wind_ve50_m_s(cls, 12.0, 12.0) == pytest.approx(70.0)
-    assert w.extreme_wind_ve50_m_s(cls, 24.0, 12.0) == pytest.approx(70.0 * 2**0.11)
-    assert w.extreme_wind_ve1_m_s(cls, 24.0, 12.0) == pytest.approx(52.5 * 2**0.11)
-    assert _eval(w.extreme_wind_ve50_m_s(cls, X, 12.0), X, 24.0) == pytest.approx(70.0 * 2**0.11)
+    cls = iec_wind.iec61400_2_class("I")
+    assert iec_wind.extreme_wind_ve50_m_s(cls, 12.0, 12.0) == pytest.approx(70.0)
+    assert iec_wind.extreme_wind_ve50_m_s(cls, 24.0, 12.0) == pytest.approx(70.0 * 2**0.11)
+    assert iec_wind.extreme_wind_ve1_m_s(cls, 24.0, 12.0) == pytest.approx(52.5 * 2**0.11)
+    assert _eval(iec_wind.extreme_wind_ve50_m_s(cls, X, 12.0), X, 24.0) == pytest.approx(70.0 * 2**0.11)
 
 
 def test_sigma1_at_worked_points():
     """61400-2: 0.18·(15 + 2·10)/3 = 2.1 m/s at 10 m/s; at 15 m/s it is I_15·15 by construction.
     61400-1: class B, 0.14·(0.75·10 + 5.6) = 1.834 m/s."""
-    assert w.normal_turbulence_sigma1_iec61400_2(10.0) == pytest.approx(2.1)
-    assert w.normal_turbulence_sigma1_iec61400_2(15.0, I15=0.2, a=3.0) == pytest.approx(3.0)
-    iref = w.turbulence_category_iref("B")
+    assert iec_wind.normal_turbulence_sigma1_iec61400_2(10.0) == pytest.approx(2.1)
+    assert iec_wind.normal_turbulence_sigma1_iec61400_2(15.0, I15=0.2, a=3.0) == pytest.approx(3.0)
+    iref = iec_wind.turbulence_category_iref("B")
     assert iref == 0.14
-    assert w.normal_turbulence_sigma1_iec61400_1(10.0, iref) == pytest.approx(1.834)
-    assert [w.turbulence_category_iref(c) for c in ("A+", "A", "C")] == [0.18, 0.16, 0.12]
+    assert iec_wind.normal_turbulence_sigma1_iec61400_1(10.0, iref) == pytest.approx(1.834)
+    assert [iec_wind.turbulence_category_iref(c) for c in ("A+", "A", "C")] == [0.18, 0.16, 0.12]
     with pytest.raises(ValueError, match="category"):
-        w.turbulence_category_iref("D")
+        iec_wind.turbulence_category_iref("D")
 
 
 # --- IEC 61400-1 turbulence -------------------------------------------------------------------
@@ -317,20 +318,20 @@ def test_sigma1_at_worked_points():
 def test_turbulence_scale_and_kaimal_components():
     """Λ_1 = 0.7 min(z, 60): 7 m at 10 m, 42 m above 60 m; σ_2,3 = 0.8, 0.5 σ_1;
     L_1,2,3 = 8.1, 2.7, 0.66 Λ_1."""
-    assert w.turbulence_scale_m(10.0) == pytest.approx(7.0)
-    assert w.turbulence_scale_m(90.0) == pytest.approx(42.0)
-    assert _eval(w.turbulence_scale_m(X), X, 30.0) == pytest.approx(21.0)
-    assert [w.kaimal_sigma_m_s(2.0, c) for c in "uvw"] == pytest.approx([2.0, 1.6, 1.0])
-    assert [w.kaimal_length_scale_m(10.0, c) for c in "uvw"] == pytest.approx([56.7, 18.9, 4.62])
+    assert iec_wind.turbulence_scale_m(10.0) == pytest.approx(7.0)
+    assert iec_wind.turbulence_scale_m(90.0) == pytest.approx(42.0)
+    assert _eval(iec_wind.turbulence_scale_m(X), X, 30.0) == pytest.approx(21.0)
+    assert [iec_wind.kaimal_sigma_m_s(2.0, c) for c in "uvw"] == pytest.approx([2.0, 1.6, 1.0])
+    assert [iec_wind.kaimal_length_scale_m(10.0, c) for c in "uvw"] == pytest.approx([56.7, 18.9, 4.62])
 
 
 @pytest.mark.parametrize(("v_hub", "sigma", "length"), [(10.0, 1.834, 56.7), (3.0, 0.9, 340.2)])
 def test_kaimal_psd_integrates_to_variance(v_hub, sigma, length):
     """∫_0^∞ (4σ²L/V)/(1 + 6fL/V)^{5/3} df = (4σ²L/V)·(V/6L)·(3/2) = σ²."""
-    total, _ = integrate.quad(w.kaimal_psd, 0, np.inf, args=(v_hub, sigma, length), limit=200)
+    total, _ = integrate.quad(iec_wind.kaimal_psd, 0, np.inf, args=(v_hub, sigma, length), limit=200)
     assert total == pytest.approx(sigma**2, rel=1e-6)
-    assert _eval(w.kaimal_psd(X, v_hub, sigma, length), X, 0.1) == pytest.approx(
-        w.kaimal_psd(0.1, v_hub, sigma, length), rel=1e-12)
+    assert _eval(iec_wind.kaimal_psd(X, v_hub, sigma, length), X, 0.1) == pytest.approx(
+        iec_wind.kaimal_psd(0.1, v_hub, sigma, length), rel=1e-12)
 
 
 _TS = dict(duration_s=3600.0, dt_s=0.1, v_hub_m_s=10.0, sigma_m_s=1.834, length_scale_m=56.7)
@@ -339,10 +340,10 @@ _TS = dict(duration_s=3600.0, dt_s=0.1, v_hub_m_s=10.0, sigma_m_s=1.834, length_
 def test_kaimal_series_std_matches_sigma_and_parseval():
     """Deterministic amplitudes: by Parseval var(u) = Σ S(f_k)Δf exactly; for an hour-long record
     that misses only ≈ 2L/(VT) + (6 f_N L/V)^{-2/3} of σ², so std ≈ σ within 2 %."""
-    t, u = w.kaimal_time_series(seed=3, **_TS)
+    t, u = iec_wind.kaimal_time_series(seed=3, **_TS)
     n = t.size
     f = np.arange(1, (n - 1) // 2 + 1) / (n * _TS["dt_s"])
-    resolved = np.sum(w.kaimal_psd(f, 10.0, 1.834, 56.7)) / (n * _TS["dt_s"])
+    resolved = np.sum(iec_wind.kaimal_psd(f, 10.0, 1.834, 56.7)) / (n * _TS["dt_s"])
     assert n == 36000 and t[1] - t[0] == pytest.approx(0.1)
     assert np.mean(u) == pytest.approx(10.0, abs=1e-9)
     assert np.var(u) == pytest.approx(resolved, rel=1e-9)
@@ -355,15 +356,15 @@ def test_kaimal_series_periodogram_follows_kaimal():
     stays within 15 % of S: the -5/3 roll-off and the low-frequency plateau both show."""
     from scipy import signal
 
-    t, u = w.kaimal_time_series(seed=11, **_TS)
+    t, u = iec_wind.kaimal_time_series(seed=11, **_TS)
     n, dt = t.size, _TS["dt_s"]
     spectrum = np.fft.rfft(u - 10.0)
     k = np.arange(1, (n - 1) // 2 + 1)
     periodogram = 2.0 * np.abs(spectrum[k]) ** 2 * dt / n
-    assert periodogram == pytest.approx(w.kaimal_psd(k / (n * dt), 10.0, 1.834, 56.7), rel=1e-8)
+    assert periodogram == pytest.approx(iec_wind.kaimal_psd(k / (n * dt), 10.0, 1.834, 56.7), rel=1e-8)
     f, pxx = signal.welch(u, fs=1 / dt, nperseg=4096)
     band = (f > 0.01) & (f < 2.0)
-    ratio = pxx[band] / w.kaimal_psd(f[band], 10.0, 1.834, 56.7)
+    ratio = pxx[band] / iec_wind.kaimal_psd(f[band], 10.0, 1.834, 56.7)
     octave = np.floor(np.log2(f[band] / 0.01))
     band_means = np.array([np.mean(ratio[octave == j]) for j in np.unique(octave)])
     assert band_means.size == 8
@@ -371,13 +372,13 @@ def test_kaimal_series_periodogram_follows_kaimal():
 
 
 def test_kaimal_series_seed_reproducible():
-    _, a = w.kaimal_time_series(seed=5, **_TS)
-    _, b = w.kaimal_time_series(seed=5, **_TS)
-    _, c = w.kaimal_time_series(seed=6, **_TS)
+    _, a = iec_wind.kaimal_time_series(seed=5, **_TS)
+    _, b = iec_wind.kaimal_time_series(seed=5, **_TS)
+    _, c = iec_wind.kaimal_time_series(seed=6, **_TS)
     assert np.array_equal(a, b)
     assert np.max(np.abs(a - c)) > 0.5
     with pytest.raises(ValueError, match="seed"):
-        w.kaimal_time_series(seed=-1, **_TS)
+        iec_wind.kaimal_time_series(seed=-1, **_TS)
 
 
 # --- gusts and pulsation ----------------------------------------------------------------------
@@ -386,9 +387,9 @@ def test_kaimal_series_seed_reproducible():
 def test_eog_amplitude_picks_the_smaller_term():
     """V_gust = min{1.35(V_e1 − V); 3.3σ/(1 + 0.1D/Λ)}: D = 10, Λ = 7 →
     3.3·1.834/(1 + 1/7) = 5.2958; near V_e1 the first term wins: 1.35·(47.6 − 45) = 3.51."""
-    assert w.extreme_operating_gust_amplitude_m_s(10.0, 1.834, 47.6, 10.0, 7.0) == pytest.approx(
+    assert iec_wind.extreme_operating_gust_amplitude_m_s(10.0, 1.834, 47.6, 10.0, 7.0) == pytest.approx(
         3.3 * 1.834 * 7.0 / 8.0)
-    assert w.extreme_operating_gust_amplitude_m_s(45.0, 1.834, 47.6, 10.0, 7.0) == pytest.approx(
+    assert iec_wind.extreme_operating_gust_amplitude_m_s(45.0, 1.834, 47.6, 10.0, 7.0) == pytest.approx(
         1.35 * 2.6)
 
 
@@ -396,15 +397,15 @@ def test_eog_shape_at_hand_times():
     """V − 0.37 V_g sin(3πτ)(1 − cos 2πτ), τ = t/T: τ = 1/6 → V − 0.185 V_g; τ = 1/4 →
     V − 0.37·(√2/2)V_g; τ = 1/3, 2/3 → V; τ = 1/2 → V + 0.74 V_g (the maximum); V outside [0, T]."""
     args = (10.0, 1.834, 47.6, 10.0, 7.0)
-    gust = w.extreme_operating_gust_amplitude_m_s(*args)
+    gust = iec_wind.extreme_operating_gust_amplitude_m_s(*args)
     period = 10.5
     tau = np.array([-1.0, 0.0, 1 / 6, 0.25, 1 / 3, 0.5, 2 / 3, 1.0, 1.5])
-    v = w.extreme_operating_gust(tau * period, *args)
+    v = iec_wind.extreme_operating_gust(tau * period, *args)
     expected = 10.0 + gust * np.array(
         [0.0, 0.0, -0.185, -0.37 * math.sqrt(0.5), 0.0, 0.74, 0.0, 0.0, 0.0])
     assert v == pytest.approx(expected, abs=1e-12)
     fine = np.linspace(0.0, period, 2101)
-    v_fine = w.extreme_operating_gust(fine, *args)
+    v_fine = iec_wind.extreme_operating_gust(fine, *args)
     assert np.max(v_fine) == pytest.approx(10.0 + 0.74 * gust, abs=1e-12)
     assert v_fine == pytest.approx(v_fine[::-1], abs=1e-12)  # symmetric about T/2
 
@@ -414,22 +415,22 @@ def test_eog_continuous_at_ends_and_symbolic():
     args = (8.0, 1.5, 40.0, 12.0, 10.0)
     d = 1e-4
     for t_switch in (0.0, 10.5):
-        v = w.extreme_operating_gust(np.array([t_switch - d, t_switch + d]), *args)
+        v = iec_wind.extreme_operating_gust(np.array([t_switch - d, t_switch + d]), *args)
         assert np.all(np.abs(v - 8.0) < 1e-6)
     t = np.array([-2.0, 1.3, 4.0, 5.25, 9.9, 12.0])
-    sym = np.array([_eval(w.extreme_operating_gust(X, *args), X, s)[0] for s in t])
-    assert sym == pytest.approx(w.extreme_operating_gust(t, *args), abs=1e-12)
-    expr_d = w.extreme_operating_gust(t, 8.0, 1.5, 40.0, X, 10.0)  # symbolic sail diameter
-    assert _eval(expr_d, X, 12.0) == pytest.approx(w.extreme_operating_gust(t, *args), abs=1e-12)
+    sym = np.array([_eval(iec_wind.extreme_operating_gust(X, *args), X, s)[0] for s in t])
+    assert sym == pytest.approx(iec_wind.extreme_operating_gust(t, *args), abs=1e-12)
+    expr_d = iec_wind.extreme_operating_gust(t, 8.0, 1.5, 40.0, X, 10.0)  # symbolic sail diameter
+    assert _eval(expr_d, X, 12.0) == pytest.approx(iec_wind.extreme_operating_gust(t, *args), abs=1e-12)
 
 
 def test_pulsating_wind():
     """V̄ + ΔV sin(2πt/T): V̄ at t = 0 and T/2, V̄ + ΔV at T/4, period T, cycle mean V̄."""
     t = np.array([0.0, 1.0, 2.0, 3.0, 4.0, 5.0])
-    v = w.pulsating_wind(t, 3.0, 0.5, 4.0)
+    v = iec_wind.pulsating_wind(t, 3.0, 0.5, 4.0)
     assert v == pytest.approx([3.0, 3.5, 3.0, 2.5, 3.0, 3.5], abs=1e-12)
     cycle = np.linspace(0.0, 4.0, 400, endpoint=False)
-    assert np.mean(w.pulsating_wind(cycle, 3.0, 0.5, 4.0)) == pytest.approx(3.0, abs=1e-12)
-    assert _eval(w.pulsating_wind(X, 3.0, 0.5, 4.0), X, 1.0) == pytest.approx(3.5)
+    assert np.mean(iec_wind.pulsating_wind(cycle, 3.0, 0.5, 4.0)) == pytest.approx(3.0, abs=1e-12)
+    assert _eval(iec_wind.pulsating_wind(X, 3.0, 0.5, 4.0), X, 1.0) == pytest.approx(3.5)
     with pytest.raises(ValueError, match="period_s"):
-        w.pulsating_wind(t, 3.0, 0.5, 0.0)
+        iec_wind.pulsating_wind(t, 3.0, 0.5, 0.0)

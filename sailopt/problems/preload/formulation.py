@@ -50,12 +50,8 @@ from typing import NamedTuple
 import numpy as np
 
 from ...physics.legs import LegModel, leg_force_N
-from ...physics.platform import (
-    SINGULAR_CONDITION_LIMIT,
-    PlatformGeometry,
-    condition_number,
-    jacobian,
-)
+from ...physics.platform import SINGULAR_CONDITION_LIMIT, condition_number, jacobian
+from ...physics.platform_geometry import PlatformGeometry
 
 WRENCH_COMPONENTS = ("F_x'", "F_y'", "F_z", "M_x'", "M_y'", "M_z")
 WORK_COMPONENT = "work"
