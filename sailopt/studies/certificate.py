@@ -15,6 +15,7 @@ import math
 import re
 import tempfile
 from collections.abc import Callable
+from dataclasses import dataclass, fields
 from pathlib import Path
 
 import numpy as np
@@ -35,13 +36,13 @@ from .recompute import (
     REL_TOL,
     Check,
     compare_bundle,
-    file_set_checks,
     json_form,
     non_finite_paths,
     read_result_folder,
     table_differences,
     tree_differences,
 )
+from .results import LOG_FOLDER
 
 KINDS = ("sizing", "seed_reproduction", "simulate", "control", "design", "pareto")
 RERUN_KINDS = ("sizing", "seed_reproduction", "simulate", "control")
@@ -62,9 +63,64 @@ def _reproduced(name, fresh, recorded, unit="", tol=REL_TOL) -> Check:
                  f"recorded {recorded:.6g} {unit}, recomputed {fresh:.6g} {unit}")
 
 
+def _number(record: dict, name: str, where: str) -> float:
+    value = record.get(name) if isinstance(record, dict) else None
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise ValueError(f"{where}.{name} is not a finite number")
+    return float(value)
+
+
+@dataclass(frozen=True)
+class SizedSails:
+    """One design wind speed's sails of a sizing result (an entry of ``design.sails_by_speed``),
+    read once by name and typed, so the checks below use attributes, never string keys."""
+
+    wind_speed_m_s: float
+    n_sails: int
+    outer_diameter_m: float
+    inner_diameter_m: float
+    section_height_m: float
+    seed_area_m2: float
+
+    @classmethod
+    def from_record(cls, record: dict, where: str) -> SizedSails:
+        """The entry ``record`` (``where`` names it in an error); a missing or non-finite field
+        raises ValueError (the certificate's one failing line)."""
+        values = {f.name: _number(record, f.name, where) for f in fields(cls)}
+        if values["n_sails"] != int(values["n_sails"]) or values["n_sails"] < 1:
+            raise ValueError(f"{where}.n_sails is not a positive integer")
+        return cls(**(values | {"n_sails": int(values["n_sails"])}))
+
+
+@dataclass(frozen=True)
+class FrontEntry:
+    """One point of a Pareto result's ``front`` as result.json records it (a failed point has
+    no figures: its AEP, cost and peak force are None)."""
+
+    epsilon: float
+    n_sails: int
+    label: str
+    status: str
+    return_status: str
+    aep_J: float | None
+    cost: float | None
+    peak_leg_force_N: float | None
+    iterations: int
+    warm: bool
+
+    @classmethod
+    def from_record(cls, record: dict) -> FrontEntry:
+        """The entry ``record``; a missing field raises KeyError, named by the certificate."""
+        return cls(**{f.name: record[f.name] for f in fields(cls)})
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "optimal"
+
+
 def _check_sizing(result: dict, study) -> list[Check]:
     """Dense re-check: twice the wind directions and tilts of the study, every case's loads."""
-    from .sizing import _reference_area_m2, _wrench
+    from .sizing import reference_area_m2, wrench
 
     geom = build.platform_geometry(study.platform)
     pf, wb = study.platform, study.working_body
@@ -78,19 +134,21 @@ def _check_sizing(result: dict, study) -> list[Check]:
     from ..physics import sail as sailmod
 
     worst_f, worst_k, lmin, lmax, singular = 0.0, 0.0, math.inf, -math.inf, 0
-    for case in result["design"]["sails_by_speed"]:
-        sail = sailmod.TorusSail(case["outer_diameter_m"], case["inner_diameter_m"],
-                                 case["section_height_m"], crest_position=study.sail.crest_position)
-        split = sailmod.SailSplit(case["n_sails"], sail, study.sail.area_kind,
-                                  case["seed_area_m2"] / case["n_sails"], case["seed_area_m2"])
-        area = _reference_area_m2(model.reference_area_kind, split, case["seed_area_m2"])
+    cases = [SizedSails.from_record(rec, f"design.sails_by_speed[{i}]")
+             for i, rec in enumerate(result["design"]["sails_by_speed"])]
+    for case in cases:
+        sail = sailmod.TorusSail(case.outer_diameter_m, case.inner_diameter_m,
+                                 case.section_height_m, crest_position=study.sail.crest_position)
+        split = sailmod.SailSplit(case.n_sails, sail, study.sail.area_kind,
+                                  case.seed_area_m2 / case.n_sails, case.seed_area_m2)
+        area = reference_area_m2(model.reference_area_kind, split, case.seed_area_m2)
         for k in range(n_a):
             alpha = 2 * math.pi * k / n_a
             for j in range(n_t + 1):
                 phi = beta * j / n_t
                 p, R = tilt_pose(geom, alpha, phi, wb.mass_centre_height_m)
-                w = _wrench(study, model, area, rho, case["wind_speed_m_s"], alpha, phi, R,
-                            aero_h)[0]
+                w = wrench(study, model, area, rho, case.wind_speed_m_s, alpha, phi, R,
+                           aero_h)[0]
                 L = leg_lengths_m(geom, p, R)
                 lmin, lmax = min(lmin, float(L.min())), max(lmax, float(L.max()))
                 worst_k = max(worst_k, condition_number(geom, p, R))
@@ -98,7 +156,7 @@ def _check_sizing(result: dict, study) -> list[Check]:
                     worst_f = max(worst_f, float(np.abs(leg_forces_N(geom, p, R, w)).max()))
                 except SingularPoseError:
                     singular += 1
-    recorded = result["kpis"]["max_leg_force_N"]
+    recorded = _number(result["kpis"], "max_leg_force_N", "kpis")
     return [
         _limit(f"leg force on a {n_a}×{n_t + 1} grid", worst_f, upper=pf.leg_force_rating_N,
                unit="N", note=f"study grid recorded {recorded:.6g} N"),
@@ -158,7 +216,8 @@ def _check_design(result: dict, study, tables: dict) -> list[Check]:
                              upper=bound * (1 + 1e-9), unit="W"))
     aep = float(wind.aep_method_of_bins_J(col["wind_speed_m_s"], col["power_W"],
                                           build.site_cdf(study.site)))
-    checks.append(_reproduced("AEP from the power per bin", aep, result["kpis"]["aep_J"], "J"))
+    checks.append(_reproduced("AEP from the power per bin", aep,
+                              _number(result["kpis"], "aep_J", "kpis"), "J"))
     if study.power_model == "periodic":
         checks += _check_orbits(result, study, design)
     return checks
@@ -183,7 +242,7 @@ def _check_rest(result: dict, study, design: Design) -> tuple[list[Check], float
         _limit("wind-plane pair (translation, tilt) decoupled from the other directions",
                coupling, upper=1e-9, unit="relative"),
         _reproduced("tilt pivot height", mode.pivot_height_m,
-                    float(result["kpis"]["tilt_pivot_height_m"]), "m")]
+                    _number(result["kpis"], "tilt_pivot_height_m", "kpis"), "m")]
     return checks, mode.pivot_height_m
 
 
@@ -212,20 +271,20 @@ def _check_pareto(result: dict) -> list[Check]:
     the recorded objectives."""
     from ..problems.pareto import FrontPoint, mark_front
 
-    front = result["front"]
-    pts = [FrontPoint(p["epsilon"], p["n_sails"], p["status"], p["return_status"],
-                      p["aep_J"] or 0.0, p["cost"] or 0.0, p["peak_leg_force_N"] or 0.0,
-                      p["iterations"], p["warm"], [], [], [], {}) for p in front]
+    front = [FrontEntry.from_record(p) for p in result["front"]]
+    pts = [FrontPoint(p.epsilon, p.n_sails, p.status, p.return_status, p.aep_J or 0.0,
+                      p.cost or 0.0, p.peak_leg_force_N or 0.0, p.iterations, p.warm, [], [], [],
+                      {}) for p in front]
     labels = mark_front(pts)
-    checks = [Check("dominance labels recomputed", float(sum(a != p["label"] for a, p in
+    checks = [Check("dominance labels recomputed", float(sum(a != p.label for a, p in
                                                             zip(labels, front, strict=True))),
-                    0.0, "points", labels == [p["label"] for p in front])]
+                    0.0, "points", labels == [p.label for p in front])]
     for p in front:
-        if p["status"] == "optimal":
-            checks.append(_limit(f"point ε = {p['epsilon']:.6g}: cost within its budget",
-                                 p["cost"], upper=p["epsilon"] * (1 + 1e-6)))
-    checks.append(Check("no failed point", float(sum(p["status"] != "optimal" for p in front)),
-                        0.0, "points", all(p["status"] == "optimal" for p in front)))
+        if p.ok:
+            checks.append(_limit(f"point ε = {p.epsilon:.6g}: cost within its budget",
+                                 p.cost, upper=p.epsilon * (1 + 1e-6)))
+    checks.append(Check("no failed point", float(sum(not p.ok for p in front)), 0.0, "points",
+                        all(p.ok for p in front)))
     return checks
 
 
@@ -325,6 +384,8 @@ def _certify_kind(d: Path, result: dict, study, kind: str,
         checks += _check_pareto(fresh.bundle.result)
     checks += _audit_checks(fresh.bundle.result, study)
     expected = {"result.json", MARKER_NAME} | {f"{t}.csv" for t in fresh.bundle.tables}
+    if fresh.bundle.log:
+        expected.add(LOG_FOLDER)  # a folder: its files are named by _log_checks
     mode = str(result.get("study", {}).get("verification", "full"))
     if kind in VERIFIED_KINDS and mode != "none":
         expected.add("verification_bins.csv")
@@ -335,6 +396,7 @@ def _certify_kind(d: Path, result: dict, study, kind: str,
     else:
         expected |= _report_files(d)
     checks += file_set_checks(d, expected)
+    checks += _log_checks(d, fresh.bundle.log)
     if kind in VERIFIED_KINDS:
         # the 3-D runs take tens of seconds: a result that already fails is not run again (its
         # recorded status aside: a design recorded as not holding is run to say why)
@@ -343,6 +405,52 @@ def _certify_kind(d: Path, result: dict, study, kind: str,
         else:
             checks.append(_fail("3-D verification not run: the result already fails the "
                                 "checks above"))
+    return checks
+
+
+FOLDERS = ("points", LOG_FOLDER)
+"""Entries of a result folder that are folders, each checked on its own (``points/`` by
+:mod:`.stored_points`, ``log/`` by :func:`_log_checks`)."""
+
+
+def file_set_checks(d: Path, expected: set[str]) -> list[Check]:
+    """The folder's entries must be exactly ``expected``: a missing or an extra one fails,
+    named; each is a regular file, except the folders of :data:`FOLDERS`."""
+    present = {p.name for p in d.iterdir()}
+    out = [_fail(f"file {name}: missing") for name in sorted(expected - present)]
+    out += [_fail(f"file {name}: not a file this result writes")
+            for name in sorted(present - expected - {"points"})]
+    out += [_fail(f"file {name}: not a regular file") for name in sorted(present & expected)
+            if name not in FOLDERS and ((d / name).is_symlink() or not (d / name).is_file())]
+    out.append(Check(f"files of the result ({len(expected)} expected)", float(len(out)), 0.0,
+                     "differences", not out))
+    return out
+
+
+def _log_checks(d: Path, log: dict) -> list[Check]:
+    """``log/``: the search log (IPOPT's iteration history, every stage's wall time). No check
+    can recompute it (it depends on the machine and on re-running the whole search), so it is
+    outside the certified set: the certificate reads none of its numbers, result.json, the
+    other CSVs and the report are computed without it, and it is named as not certified. Its
+    shape is the writer's: a real folder with exactly the files the rebuilt bundle writes,
+    each a regular file (nothing else may hide there)."""
+    folder = d / LOG_FOLDER
+    want = {f"{name}.csv" for name in log}
+    if not want:
+        return []
+    if folder.is_symlink() or not folder.is_dir():
+        return [_fail(f"{LOG_FOLDER}/: missing or not a folder")]
+    present = {p.name for p in folder.iterdir()}
+    bad = [f"{LOG_FOLDER}/{n}: missing" for n in sorted(want - present)]
+    bad += [f"{LOG_FOLDER}/{n}: not a file this result writes" for n in sorted(present - want)]
+    bad += [f"{LOG_FOLDER}/{n}: not a regular file" for n in sorted(want & present)
+            if (folder / n).is_symlink() or not (folder / n).is_file()]
+    checks = [_fail(b) for b in bad]
+    checks.append(Check(f"{LOG_FOLDER}/: the search log's files ({len(want)} expected)",
+                        float(len(bad)), 0.0, "differences", not bad))
+    checks.append(Check(f"NOT CERTIFIED: {LOG_FOLDER}/ ({', '.join(sorted(want))}: the search "
+                        "log, not recomputable; no figure of the result is computed from it)",
+                        0.0, None, "-", True, "README: The certificate"))
     return checks
 
 

@@ -263,7 +263,7 @@ def design_outcome(study: DesignStudy, spec: dn.DesignSpec, shown: dn.DesignSolu
               "iterations": sum(st["iterations"] for st in shown.stages),
               "stages": [{k: v for k, v in st.items() if k != "wall_time_s"}
                          for st in shown.stages],
-              "note": "wall times are in solver_stats.csv (they differ between runs)"}
+              "note": "wall times are in log/solver_stats.csv (they differ between runs)"}
     result = {
         "study": study.model_dump(mode="json"), "kind": study.kind, "design": design,
         "kpis": kpis, "constraints": constraints,
@@ -316,11 +316,12 @@ def _quasi_static_table(bundle: ResultBundle, shown, spec) -> None:
 def _common_tables(bundle: ResultBundle, shown, sols, study, spec, pose_rows) -> None:
     out = shown.outputs
     hist = shown.history
-    bundle.add_table("convergence", ["iteration", "objective_scaled", "primal_infeasibility",
-                                     "dual_infeasibility"],
-                     [[i, o, p, d] for i, (o, p, d) in enumerate(zip(
-                         hist.get("obj", []), hist.get("inf_pr", []), hist.get("inf_du", []),
-                         strict=True))])
+    # the search log (log/, not certified: README "The certificate"): nothing else reads it
+    bundle.add_log("convergence", ["iteration", "objective_scaled", "primal_infeasibility",
+                                   "dual_infeasibility"],
+                   [[i, o, p, d] for i, (o, p, d) in enumerate(zip(
+                       hist.get("obj", []), hist.get("inf_pr", []), hist.get("inf_du", []),
+                       strict=True))])
     bundle.add_table("aep_per_bin", ["wind_speed_m_s", "power_W", "aep_share_J"],
                      [[v, float(out["power_W"][j]), share] for j, (v, share) in
                       enumerate(zip(spec.bin_speeds_m_s, _aep_shares(study, spec, out),
@@ -328,6 +329,6 @@ def _common_tables(bundle: ResultBundle, shown, sols, study, spec, pose_rows) ->
     bundle.add_table("legs_at_poses", ["alpha_deg", "tilt_deg", *[f"L{i}_m" for i in
                                                                   range(1, 7)],
                                        "condition_number"], pose_rows)
-    bundle.add_table("solver_stats", ["n_sails", "stage", "status", "iterations", "wall_time_s"],
-                     [[s.n_sails, st["stage"], st["status"], st["iterations"], st["wall_time_s"]]
-                      for s in sols for st in s.stages])
+    bundle.add_log("solver_stats", ["n_sails", "stage", "status", "iterations", "wall_time_s"],
+                   [[s.n_sails, st["stage"], st["status"], st["iterations"], st["wall_time_s"]]
+                    for s in sols for st in s.stages])

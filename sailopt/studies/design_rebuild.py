@@ -5,9 +5,10 @@ orbit), evaluated with the study's current NLP model. Every figure of the result
 from this solution by the very code ``sailopt run`` uses (:func:`.design.design_outcome`).
 
 What is not a function of the design is a solver record: IPOPT's status and stages, the
-iteration history, the starts, the other sail counts' ends and (periodic) the homotopy's
-quasi-static first stage; they are carried over and checked against each other and the
-recomputed objective (:func:`solver_records`). The sensitivities are certified as multipliers
+starts, the other sail counts' ends and (periodic) the homotopy's quasi-static first stage; they
+are carried over and checked against each other and the recomputed objective
+(:func:`solver_records`). The iteration history and the wall times are the search log
+(``log/``), which the certificate names as not certified. The sensitivities are certified as multipliers
 of the stored design by the KKT conditions, with no re-solve (:func:`.duals.kkt_certificate`)."""
 
 from __future__ import annotations
@@ -27,7 +28,9 @@ OBJECTIVE_UNIT = dn.OBJECTIVE_UNITS
 
 SOLVER_RECORDS = ("solver", "starts", "sensitivities")
 """Top-level keys of a design result that are solver records (not recomputed; see README)."""
-SOLVER_TABLES = ("convergence", "solver_stats")
+SOLVER_TABLES: tuple[str, ...] = ()
+"""Tables of a design result that are solver records: none since the iteration history and
+the stage wall times moved to the search log (``log/``, not certified)."""
 
 
 class RebuildError(ValueError):
@@ -153,11 +156,10 @@ def solver_records(d, result: dict, spec, sol) -> list:
     sum over the stages; ``solver.status`` is the kept start's last stage's, and success for a
     feasible result; every start's status is its last stage's, with an objective exactly when
     it succeeded; the kept start is the one the multi-start rule keeps and its objective is the
-    recomputed objective; the kept sail count is the best converged one; ``solver_stats.csv``
-    holds ``solver.stages`` row for row (and one row set per sail count); ``convergence.csv``
-    is the kept start's last stage's history: iterations 0 … n for the n of that stage, its
-    last objective the recomputed objective."""
-    from .recompute import REL_TOL, Check, _close, parse_csv
+    recomputed objective; the kept sail count is the best converged one. ``log/`` (the
+    iteration history and the stage wall times) is the search log: not read here, named as not
+    certified by the certificate."""
+    from .recompute import REL_TOL, Check, _close
 
     solver, starts = result["solver"], result.get("starts", [])
     stages = solver["stages"]
@@ -208,55 +210,9 @@ def solver_records(d, result: dict, spec, sol) -> list:
         best = (max if spec.objective == "aep" else min)(conv)[1]
         if best != spec.n_sails:
             bad.append(f"kpis.by_n_sails: {best} sails is better than the kept {spec.n_sails}")
-    # solver_stats.csv: written from every sail count's stages; the kept count's are solver.stages
-    header, rows = _table(d, "solver_stats", parse_csv)
-    if header != ["n_sails", "stage", "status", "iterations", "wall_time_s"]:
-        bad.append(f"solver_stats.csv: header {header!r}")
-    else:
-        mine = [r for r in rows if r[0] == float(spec.n_sails)]
-        want = [[float(spec.n_sails), str(st["stage"]), str(st["status"]),
-                 float(st["iterations"])] for st in stages]
-        if [r[:4] for r in mine] != want:
-            bad.append(f"solver_stats.csv: the {spec.n_sails}-sail rows are not solver.stages")
-        if sorted({int(r[0]) for r in rows}) != sorted(int(n) for n in by_n):
-            bad.append("solver_stats.csv: sail counts other than kpis.by_n_sails'")
-        for i, r in enumerate(rows):
-            if len(r) != 5 or not isinstance(r[4], float) or not math.isfinite(r[4]) \
-                    or r[4] < 0 or not isinstance(r[3], float) or r[3] != int(r[3]):
-                bad.append(f"solver_stats.csv: row {i + 1} is not a stage record")
-                break
-    header, rows = _table(d, "convergence", parse_csv)
-    end = last.get(kept[0]["start"] if multi and kept else None) if stages else None
-    if header != ["iteration", "objective_scaled", "primal_infeasibility", "dual_infeasibility"]:
-        bad.append(f"convergence.csv: header {header!r}")
-    elif end is not None:
-        n = int(end["iterations"])
-        if [r[0] for r in rows] != [float(i) for i in range(n + 1)]:
-            bad.append(f"convergence.csv: {len(rows)} rows, not iterations 0 … {n} of the kept "
-                       "start's last stage")
-        elif any(not (isinstance(c, float) and math.isfinite(c)) for r in rows for c in r):
-            bad.append("convergence.csv: a cell is not a finite number")
-        elif sol.ok:
-            f_last = rows[-1][1] * dn.design_nlp(spec).objective_scale
-            if abs(f_last - sol.objective_value) > 1e-6 * abs(sol.objective_value):
-                bad.append(f"convergence.csv: last objective {f_last:.10g}, recomputed "
-                           f"{sol.objective_value:.10g}")
     checks = [Check(f"solver record: {b}", 0.0, None, "-", False) for b in bad[:12]]
-    checks.append(Check("solver records consistent with each other, with solver_stats.csv, "
-                        "convergence.csv and the recomputed objective", float(len(bad)), 0.0,
-                        "differences", not bad, f"relative tolerance {REL_TOL:g}"))
-    # what no check can recompute is named, not certified (README "The certificate")
-    n_log = max(len(rows) - 1, 0) * 3
-    checks.append(Check("NOT CERTIFIED (a log of the search, not recomputable: machine-"
-                        f"dependent): convergence.csv's {n_log} cells before its last row, the "
-                        "wall times of solver_stats.csv", float(n_log), None, "cells", True,
-                        "README: The certificate"))
+    checks.append(Check("solver records consistent with each other and with the recomputed "
+                        "objective", float(len(bad)), 0.0, "differences", not bad,
+                        f"relative tolerance {REL_TOL:g}"))
     return checks
 
-
-def _table(d, name: str, parse_csv):
-    path = d / f"{name}.csv"
-    try:
-        return parse_csv(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, ValueError):
-        return None, []

@@ -82,9 +82,21 @@ class ResultBundle:
     result: dict
     tables: dict[str, tuple[list[str], list[list[Any]]]] = field(default_factory=dict)
     files: dict[str, bytes] = field(default_factory=dict)
+    log: dict[str, tuple[list[str], list[list[Any]]]] = field(default_factory=dict)
+    """Tables of the search log, written under ``log/`` (:data:`LOG_FOLDER`): records of how
+    the solver got there (iteration history, wall times) that no check can recompute; the
+    certificate names them as not certified, and nothing in result.json, the other tables or
+    the report is computed from them."""
 
     def add_table(self, name: str, header: list[str], rows: list[list[Any]]) -> None:
         self.tables[name] = (header, rows)
+
+    def add_log(self, name: str, header: list[str], rows: list[list[Any]]) -> None:
+        self.log[name] = (header, rows)
+
+
+LOG_FOLDER = "log"
+"""Sub-folder of a result with its search log (not certified; see :class:`ResultBundle`)."""
 
 
 def _check_name(name: str) -> None:
@@ -138,6 +150,12 @@ def write_bundle(out_dir: str | Path, bundle: ResultBundle) -> Path:
         for name, data in bundle.files.items():
             _check_name(name)
             (staging / name).write_bytes(data)
+        if bundle.log:
+            (staging / LOG_FOLDER).mkdir()
+            for name, (header, rows) in bundle.log.items():
+                _check_name(name)
+                (staging / LOG_FOLDER / f"{name}.csv").write_text(csv_text(header, rows),
+                                                                  encoding="utf-8")
         _keep_points(out, staging)
         old = None
         if out.exists():

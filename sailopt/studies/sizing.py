@@ -38,7 +38,9 @@ def _pose_grid(study: SizingStudy, beta: float):
     return [(a, t) for a in alphas for t in tilts]
 
 
-def _reference_area_m2(kind: str, split: sailmod.SailSplit, seed_area_m2: float) -> float:
+def reference_area_m2(kind: str, split: sailmod.SailSplit, seed_area_m2: float) -> float:
+    """The aerodynamic model's reference area (m²) of the sails ``split``: their planform or
+    frontal area, or the seeds' stated area ``seed_area_m2``."""
     if kind == "planform":
         return split.n_sails * split.sail.planform_area_m2
     if kind == "frontal":
@@ -46,7 +48,7 @@ def _reference_area_m2(kind: str, split: sailmod.SailSplit, seed_area_m2: float)
     return seed_area_m2
 
 
-def _wrench(study, model, area_m2, rho, v_ref, alpha, phi, R, aero_height_m):
+def wrench(study, model, area_m2, rho, v_ref, alpha, phi, R, aero_height_m):
     """Aerodynamic force at the aerodynamic centre plus weight at the mass centre, about the upper
     centroid (N, N·m). Horizontal wind along the downwind direction of α: drag along it, lift up;
     the tilt φ toward downwind raises the upwind edge, so the incidence is +φ."""
@@ -115,7 +117,7 @@ def _power_curves(study, rho, model, cases, beta, beta_m, aero_height):
     for label, _v, area, split in cases:
         if "unfolded" in label:
             continue
-        a_ref = _reference_area_m2(model.reference_area_kind, split, area)
+        a_ref = reference_area_m2(model.reference_area_kind, split, area)
         seed = np.minimum(study.sizing.efficiency * free_stream_power_W(rho, area, bins), rated)
         bound = np.minimum(drag_device_power_coefficient_max(cd_max)
                            * free_stream_power_W(rho, a_ref, v_sail), rated)
@@ -160,13 +162,13 @@ def run_sizing(study: SizingStudy, base_dir: Path | None = None, quiet: bool = F
     try:
         for label, v, area, split in cases:
             s = split.sail
-            a_ref = _reference_area_m2(model.reference_area_kind, split, area)
+            a_ref = reference_area_m2(model.reference_area_kind, split, area)
             frontal = split.n_sails * s.frontal_area_m2
             planform = split.n_sails * s.planform_area_m2
             case_force, case_kappa = 0.0, 0.0
             for alpha, phi in grid:
                 p, R = tilt_pose(geom, alpha, phi, wb.mass_centre_height_m)
-                w, v_ac, cl, cd = _wrench(study, model, a_ref, rho, v, alpha, phi, R, aero_height)
+                w, v_ac, cl, cd = wrench(study, model, a_ref, rho, v, alpha, phi, R, aero_height)
                 lengths = leg_lengths_m(geom, p, R)
                 kappa = condition_number(geom, p, R)
                 try:

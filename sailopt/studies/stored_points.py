@@ -85,31 +85,57 @@ def pareto_chains(study: ParetoStudy, records: dict[str, dict]):
     chains: dict[int, list[FrontPoint]] = {}
     n_diff, n_kkt = 0, 0
     for n in counts:
-        (spec,) = [s for s in inputs.specs if s.n_sails == n]
-        nlp = dn.design_nlp(spec)
+        checker = PointChecker(study, n, inputs)
         chain = []
         for i in range(len(eps)):
-            stored = FrontPoint.from_dict(raw[n][i])
-            where = f"points: {n} sails, point {i}"
-            if stored.epsilon != eps[i] or stored.n_sails != n:
-                checks.append(Check(f"{where}: ε {stored.epsilon!r} and {stored.n_sails} sails "
-                                    f"recorded, the study's point is ε {eps[i]!r} with {n}",
-                                    0.0, None, "-", False))
-                n_diff += 1
-            fresh, sol = _re_evaluated(nlp, spec, inputs, study, stored)
-            diffs = tree_differences({k: getattr(fresh, k) for k in _FIGURES},
-                                     {k: getattr(stored, k) for k in _FIGURES}, where)
-            n_diff += len(diffs)
-            checks += [Check(d, 0.0, None, "-", False) for d in diffs[:6]]
-            if stored.ok:
-                checks += _point_holds(nlp, spec, inputs, study, stored, sol, where)
-                n_kkt += 1
+            fresh, point_checks, n_point = checker.check(i, raw[n][i])
+            checks += point_checks
+            n_diff += n_point
+            n_kkt += FrontPoint.from_dict(raw[n][i]).ok
             chain.append(fresh)
         chains[n] = chain
     checks.append(Check(f"points: every figure recomputed at the stored x ({n_kkt} converged "
                         "points re-solved, their stored multipliers certified)", float(n_diff),
                         0.0, "differences", not n_diff))
     return chains, checks
+
+
+class PointChecker:
+    """The certificate's checks of one stored point of a Pareto study's chain of ``n_sails``
+    sails (the NLP built once per chain): used by :func:`pareto_chains`, and by the tests that
+    tamper with one point at a time."""
+
+    def __init__(self, study: ParetoStudy, n_sails: int, inputs=None):
+        self.study, self.n_sails = study, n_sails
+        self.inputs = inputs if inputs is not None else problem_inputs(study)
+        (self.spec,) = [s for s in self.inputs.specs if s.n_sails == n_sails]
+        self.nlp = dn.design_nlp(self.spec)
+        self.epsilons = study.pareto.values()
+
+    def check(self, index: int, point: dict) -> tuple[FrontPoint, list[Check], int]:
+        """(the point re-evaluated at its stored x, the failing checks, the number of
+        differences) of the stored point record ``point`` (a ``FrontPoint`` dict), the
+        ``index``-th of the chain: its figures recomputed at its x and compared, its ε and
+        sail count the study's, and (converged) its rows, multipliers and KKT re-solve."""
+        stored = FrontPoint.from_dict(point)
+        n, eps = self.n_sails, self.epsilons
+        where = f"points: {n} sails, point {index}"
+        checks, n_diff = [], 0
+        if stored.epsilon != eps[index] or stored.n_sails != n:
+            checks.append(Check(f"{where}: ε {stored.epsilon!r} and {stored.n_sails} sails "
+                                f"recorded, the study's point is ε {eps[index]!r} with {n}",
+                                0.0, None, "-", False))
+            n_diff += 1
+        fresh, sol = _re_evaluated(self.nlp, self.spec, self.inputs, self.study, stored)
+        diffs = tree_differences({k: getattr(fresh, k) for k in _FIGURES},
+                                 {k: getattr(stored, k) for k in _FIGURES}, where)
+        n_diff += len(diffs)
+        checks += [Check(d, 0.0, None, "-", False) for d in diffs[:6]]
+        if stored.ok:
+            held = _point_holds(self.nlp, self.spec, self.inputs, self.study, stored, sol, where)
+            checks += held
+            n_diff += len(held)
+        return fresh, checks, n_diff
 
 
 def _limits(inputs, study: ParetoStudy, eps: float) -> dict:

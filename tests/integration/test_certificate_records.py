@@ -1,8 +1,9 @@
 """`sailopt check` on a design result's duals and solver records (issue 16, item 2): the
 sensitivities are certified as multipliers of the stored design (KKT stationarity solved with
-the signs each side requires, no re-solve), and the solver records (solver block, starts,
-solver_stats.csv, convergence.csv) are checked against each other and against the recomputed
-objective, so a hand edit of any of them fails."""
+the signs each side requires, no re-solve), and the solver records (solver block, starts) are
+checked against each other and against the recomputed objective, so a hand edit of any of them
+fails; the search log (log/: iteration history, wall times) is outside the certified set and
+named as not certified."""
 
 import json
 from pathlib import Path
@@ -69,47 +70,46 @@ def test_a_recorded_sensitivity_removed_fails(design_dir, tmp_path, capsys):
     assert rc == 1 and "FAIL recorded sensitivities are multipliers" in out
 
 
-def test_solver_stats_cell_edited_fails(design_dir, tmp_path, capsys):
+def test_the_search_log_is_named_not_certified_and_outside_the_certified_set(design_dir,
+                                                                            tmp_path, capsys):
+    """log/ (IPOPT's iteration history and the stage wall times) cannot be recomputed, so it is
+    not certified: editing its numbers changes nothing the certificate or the report uses, and
+    check says so in one NOT CERTIFIED line. Its shape is still the writer's: a file missing
+    from it, an extra file in it, or the history put back among the certified files fails."""
     d = _copy(design_dir, tmp_path)
-    path = d / "solver_stats.csv"
-    lines = path.read_text().splitlines()
-    n_kept = json.loads((d / "result.json").read_text())["design"]["n_sails"]["value"]
-    i = next(k for k, ln in enumerate(lines) if ln.startswith(f"{n_kept},"))
-    cells = lines[i].split(",")
-    cells[-2] = str(int(cells[-2]) + 1)  # one more iteration
-    lines[i] = ",".join(cells)
-    path.write_text("\n".join(lines) + "\n")
+    conv = d / "log" / "convergence.csv"
+    lines = conv.read_text().splitlines()
+    for k in (3, len(lines) - 1):  # an interior row and the last one
+        cells = lines[k].split(",")
+        cells[1] = str(1.01 * float(cells[1]))
+        lines[k] = ",".join(cells)
+    conv.write_text("\n".join(lines) + "\n")
+    stats = d / "log" / "solver_stats.csv"
+    rows = stats.read_text().splitlines()
+    rows[1] = ",".join([*rows[1].split(",")[:-1], "123.0"])
+    stats.write_text("\n".join(rows) + "\n")
     rc, out = _check(d, capsys)
-    assert rc == 1 and "solver_stats.csv: the 2-sail rows are not solver.stages" in out
+    assert rc == 0, [ln for ln in out.splitlines() if "FAIL" in ln]
+    assert "ok   NOT CERTIFIED: log/ (convergence.csv, solver_stats.csv" in out
+    assert "convergence.csv" not in (d / "report.md").read_text()
 
-
-def test_convergence_row_removed_fails(design_dir, tmp_path, capsys):
-    d = _copy(design_dir, tmp_path)
-    path = d / "convergence.csv"
-    lines = path.read_text().splitlines()
-    del lines[5]
-    path.write_text("\n".join(lines) + "\n")
+    (d / "log" / "extra.csv").write_text("a\n1\n")
     rc, out = _check(d, capsys)
-    assert rc == 1 and "convergence.csv:" in out and "rows, not iterations 0" in out
-
-
-def test_convergence_last_objective_edited_fails(design_dir, tmp_path, capsys):
-    d = _copy(design_dir, tmp_path)
-    path = d / "convergence.csv"
-    lines = path.read_text().splitlines()
-    cells = lines[-1].split(",")
-    cells[1] = str(1.01 * float(cells[1]))
-    lines[-1] = ",".join(cells)
-    path.write_text("\n".join(lines) + "\n")
+    assert rc == 1 and "FAIL log/extra.csv: not a file this result writes" in out
+    (d / "log" / "extra.csv").unlink()
+    conv.unlink()
     rc, out = _check(d, capsys)
-    assert rc == 1 and "convergence.csv: last objective" in out
+    assert rc == 1 and "FAIL log/convergence.csv: missing" in out
+    stats.rename(d / "solver_stats.csv")
+    rc, out = _check(d, capsys)
+    assert rc == 1 and "FAIL file solver_stats.csv: not a file this result writes" in out
 
 
 @pytest.mark.parametrize("edit, text", [
     (lambda r: r["solver"].__setitem__("iterations", r["solver"]["iterations"] + 1),
      "solver.iterations"),
     (lambda r: r["solver"]["stages"][0].__setitem__("status", "Maximum_Iterations_Exceeded"),
-     "solver_stats.csv: the 2-sail rows are not solver.stages"),
+     "starts: start 1 status"),
     (lambda r: [s.__setitem__("objective", s["objective"] * 1.01) for s in r["starts"]
                 if s["kept"]], "starts: kept objective"),
     (lambda r: [s.__setitem__("kept", not s["kept"]) for s in r["starts"][:2]],
