@@ -144,30 +144,25 @@ def test_unreachable_scheduler_is_a_clear_input_error():
                    Execution(scheduler="tcp://127.0.0.1:9", quiet=True))
 
 
-def _small_pareto(tmp_path) -> Path:
-    text = (ROOT / "studies" / "pareto_aep_cost.yaml").read_text().replace(
-        "n_points: 16", "n_points: 7")
-    text += "\nverification: none\n"  # points and resume are tested here, not the 3-D runs
-    path = tmp_path / "pareto_small.yaml"
-    path.write_text(text)
-    return path
-
-
 def test_pareto_sigkill_at_random_moments_then_resume(tmp_path):
     """SIGKILL a Pareto run after a random number of stored points (seeded, so the test is
     reproducible), resume it — twice: nothing lost, nothing repeated, the front equals the
     uninterrupted run's."""
     import random
 
+    from tests.pareto_small import small_pareto_study
+
     rng = random.Random(20261213)
-    study = _small_pareto(tmp_path)
+    # points and resume are tested here, not the model: a small front of 5 points, one cold
+    # start, no 3-D run (about 3x cheaper than the shipped study's 7-point cut)
+    study = small_pareto_study(tmp_path, n_points=5)
     ref = tmp_path / "ref"
     subprocess.run(_cli("run", str(study), "--out", str(ref), "--quiet"), check=True)
     out = tmp_path / "killed"
     store = points_folder(out)
     stored_before = 0
     for _ in range(2):
-        target = rng.randint(stored_before + 1, 6)
+        target = rng.randint(stored_before + 1, 4)
         args = ["run", str(study), "--out", str(out), "--quiet"]
         proc = subprocess.Popen(_cli(*args, *(["--resume"] if stored_before else [])))
         deadline = time.time() + 180
