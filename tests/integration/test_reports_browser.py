@@ -92,3 +92,15 @@ def test_report_rendered_now_loads_and_leads_with_the_answer(result_dir, tmp_pat
         assert {"fig_verification_power.png", "fig_verification_envelopes.png"} <= \
             {p.name for p in out.glob("fig_*.png")}
     _check_page(browser, out, tmp_path)
+
+
+def test_ci_installs_a_browser_this_test_finds():
+    """.ci/run checks the same names on PATH before it installs a headless Chromium, and
+    installs only packages whose binary is one of them (Debian: chromium-headless-shell ships
+    chromium-headless-shell, chromium ships chromium); it never fails CI."""
+    text = (ROOT / ".ci" / "run").read_text(encoding="utf-8")
+    found = re.search(r'^browsers="([^"]*)"', text, re.M)
+    assert found and tuple(found.group(1).split()) == BROWSERS
+    packages = re.search(r"for b in ([\w -]+); do\n\s+\$apt install", text)
+    assert packages and set(packages.group(1).split()) <= set(BROWSERS)
+    assert "install_browser || true" in text
