@@ -20,7 +20,8 @@ the downwind unit vector d̂ = (−sin α, cos α, 0); leg forces are compressio
   I_c ω̇ = M' − r × F' (Euler about the mass centre), then a_p = F'/m + r × ω̇.
 * **Attitude kinematics** (ZYX): ω = E(rpy)·[ṙoll, ṗitch, ẏaw] with
   E = [[cψ cθ, −sψ, 0], [sψ cθ, cψ, 0], [−sθ, 0, 1]] (ψ yaw, θ pitch); E is singular only at
-  pitch = ±90°, far outside the working range (tilts of ≈ ±10°, seed 000 §3.1).
+  pitch = ±90°, far outside the working range (tilts of ≈ ±10°, seed 000 §3.1)
+  (:func:`sailopt.physics.rotations.rpy_rates_rad_s`).
 * **Aerodynamics** (consistent model, replacing seed 000 eq. 4 and seed 001 eqs. 3–5): site wind
   V(z) = V (z/z_ref)^a (Hellman) at the aerodynamic centre's height above ground, apparent wind
   w = V(z) d̂ − (v_p + ω × r_a), r_a = R·[0, 0, h_a]; torus axis n = R ẑ; incidence
@@ -30,7 +31,8 @@ the downwind unit vector d̂ = (−sin α, cos α, 0); leg forces are compressio
   at the aerodynamic centre (no pitching moment). |w| and |w − (w·n)n| are regularised as
   √(|·|² + ε²) (ε = ``speed_smoothing_m_s``) so the model is smooth in still air and where n ∥ w.
 
-Powers and energies (:func:`powers`, :func:`energies`) close the balance
+Powers and energies (:func:`sailopt.physics.energy.powers`,
+:func:`sailopt.physics.energy.energies`) close the balance
 d(T + V_g + V_legs)/dt = P_aero − P_PTO − P_friction + P_preload, P_preload = Σ k e l̇_c with
 e = L − L_free + l_c (the work of the preload actuator).
 """
@@ -49,17 +51,15 @@ from sailopt import backend as B
 from sailopt.physics.aero import AeroModel
 from sailopt.physics.body import GRAVITY_M_S2, MassProperties
 from sailopt.physics.inputs import checked_vector, common_kind
-from sailopt.physics.legs import (
-    LegModel,
-    electrical_power_W,
-    friction_power_W,
-    leg_force_N,
-    leg_potential_J,
-    pto_power_W,
-)
+from sailopt.physics.legs import LegModel, leg_force_N
 from sailopt.physics.platform import jacobian
 from sailopt.physics.platform_geometry import PlatformGeometry, leg_lengths_m
-from sailopt.physics.rotations import downwind_unit_vector, rotation_from_rpy, skew
+from sailopt.physics.rotations import (
+    downwind_unit_vector,
+    rotation_from_rpy,
+    rpy_rates_rad_s,
+    skew,
+)
 from sailopt.physics.wind import shear_power_law
 
 STATE_SIZE = 12
@@ -240,47 +240,6 @@ class Loads(NamedTuple):
     total: object
 
 
-class Energies(NamedTuple):
-    """Kinetic, gravity-potential (zero at base height) and leg spring/end-stop energies (J).
-
-    Parameters
-    ----------
-    kinetic_J, gravity_J, leg_potential_J : float or SX/MX
-        The three energies in J.
-    """
-
-    kinetic_J: object
-    gravity_J: object
-    leg_potential_J: object
-
-    @property
-    def total_J(self):
-        """Their sum, in J."""
-        return self.kinetic_J + self.gravity_J + self.leg_potential_J
-
-
-class Powers(NamedTuple):
-    """Power flows at a state (W).
-
-    Parameters
-    ----------
-    aero_W : float or SX/MX
-        Aerodynamic power into the body F·v_ac.
-    pto_W, electrical_W : float or SX/MX
-        PTO Σ c L̇² and electrical η Σ c L̇².
-    friction_W : float or SX/MX
-        Friction power.
-    preload_W : float or SX/MX
-        Preload-actuator power Σ k e l̇_c.
-    """
-
-    aero_W: object
-    pto_W: object
-    electrical_W: object
-    friction_W: object
-    preload_W: object
-
-
 # --- input handling ---------------------------------------------------------------------------
 
 
@@ -356,47 +315,21 @@ def motion_from_state(x) -> BodyMotion:
 # --- kinematics -------------------------------------------------------------------------------
 
 
-def angular_velocity_rad_s(rpy_rad, rpy_rates_rad_s):
-    """ω (base frame, rad/s) = E(rpy)·[ṙoll, ṗitch, ẏaw] for R = Rz(ψ)Ry(θ)Rx(φ).
+def point_velocity_m_s(motion: BodyMotion, arm):
+    """Velocity v_p + ω × r (m/s, base frame) of the body point at arm r from p.
 
     Parameters
     ----------
-    rpy_rad, rpy_rates_rad_s : array_like or SX/MX
-        Roll, pitch, yaw (rad) and their rates (rad/s).
+    motion : BodyMotion
+        The body's pose and velocities.
+    arm : array_like or SX/MX
+        r (3) in m, base frame.
 
     Returns
     -------
     numpy.ndarray or casadi.SX/MX
-        ω (3) in rad/s.
+        The point's velocity (3) in m/s.
     """
-    _, th, psi = (rpy_rad[i] for i in range(3))
-    dr, dp, dy = (rpy_rates_rad_s[i] for i in range(3))
-    cp, sp, ct, st = B.cos(psi), B.sin(psi), B.cos(th), B.sin(th)
-    return B.vertcat(cp * ct * dr - sp * dp, sp * ct * dr + cp * dp, -st * dr + dy)
-
-
-def rpy_rates_rad_s(rpy_rad, omega_rad_s):
-    """[ṙoll, ṗitch, ẏaw] (rad/s) = E(rpy)⁻¹ ω; singular only at pitch = ±90°.
-
-    Parameters
-    ----------
-    rpy_rad, omega_rad_s : array_like or SX/MX
-        Roll, pitch, yaw (rad) and ω (rad/s, base frame).
-
-    Returns
-    -------
-    numpy.ndarray or casadi.SX/MX
-        The rates (3) in rad/s.
-    """
-    _, th, psi = (rpy_rad[i] for i in range(3))
-    wx, wy, wz = (omega_rad_s[i] for i in range(3))
-    cp, sp = B.cos(psi), B.sin(psi)
-    horizontal = cp * wx + sp * wy
-    roll_rate = horizontal / B.cos(th)
-    return B.vertcat(roll_rate, -sp * wx + cp * wy, wz + B.sin(th) * roll_rate)
-
-
-def _point_velocity(motion: BodyMotion, arm):
     return motion.v_m_s + B.cross(motion.omega_rad_s, arm)
 
 
@@ -434,23 +367,6 @@ def aero_centre_arm_m(model: StationModel, R):
         r_a (3) in m.
     """
     return model.aero_centre_height_m * R[:, 2]
-
-
-def tilt_angle_rad(R):
-    """Angle between the mast axis R ẑ and the vertical (rad, ≥ 0).
-
-    Parameters
-    ----------
-    R : array_like or SX/MX
-        Rotation of the working body (3×3).
-
-    Returns
-    -------
-    float or SX/MX
-        The tilt in rad.
-    """
-    n = R[:, 2]
-    return B.arctan2(B.sqrt(n[0] * n[0] + n[1] * n[1]), n[2])
 
 
 # --- aerodynamics -----------------------------------------------------------------------------
@@ -531,7 +447,7 @@ def aerodynamic_load(model: StationModel, motion: BodyMotion, windage, wind) -> 
     d = downwind_unit_vector(wind[1])
     n = R[:, 2]
     arm = aero_centre_arm_m(model, R)
-    centre_velocity = _point_velocity(motion, arm)
+    centre_velocity = point_velocity_m_s(motion, arm)
     w = site_wind_m_s(model, wind[0], p[2] + arm[2]) * d - centre_velocity
     eps2 = model.speed_smoothing_m_s**2
     w_n = B.dot(w, n)
@@ -550,7 +466,23 @@ def aerodynamic_load(model: StationModel, motion: BodyMotion, windage, wind) -> 
 # --- legs, loads, accelerations ---------------------------------------------------------------
 
 
-def _leg_state(model: StationModel, motion: BodyMotion, preloads) -> LegState:
+def leg_state_from_motion(model: StationModel, motion: BodyMotion, preloads) -> LegState:
+    """:func:`leg_state` from a :class:`BodyMotion`, without the argument checks.
+
+    Parameters
+    ----------
+    model : StationModel
+        The station.
+    motion : BodyMotion
+        The body's pose and velocities.
+    preloads : array_like or SX/MX
+        The six preloads l_c in m.
+
+    Returns
+    -------
+    LegState
+        Lengths (m), rates (m/s), forces (N) and the Jacobian.
+    """
     p, R, v, omega = motion
     L = leg_lengths_m(model.geometry, p, R)
     J = jacobian(model.geometry, p, R)
@@ -582,7 +514,7 @@ def leg_state(model: StationModel, x, preloads_m=0.0) -> LegState:
     x = checked_vector("x", x, STATE_SIZE)
     lc = controls_vector(1.0, preloads_m)[1:]
     x, lc = common_kind(x, lc)
-    return _leg_state(model, motion_from_state(x), lc)
+    return leg_state_from_motion(model, motion_from_state(x), lc)
 
 
 def body_loads(model: StationModel, motion: BodyMotion, controls, wind) -> Loads:
@@ -612,14 +544,28 @@ def body_loads(model: StationModel, motion: BodyMotion, controls, wind) -> Loads
     r = mass_centre_arm_m(model, motion.R)
     gravity_force = np.array([0.0, 0.0, -weight]) + 0.0 * r  # 0·r: same kind as r (np/CasADi)
     gravity = B.vertcat(gravity_force, B.cross(r, gravity_force))
-    legs = _leg_state(model, motion, controls[1:7])
+    legs = leg_state_from_motion(model, motion, controls[1:7])
     leg_wrench = B.matmul(legs.jacobian.T, legs.forces_N)
     aero = aerodynamic_load(model, motion, controls[0], wind)
     aero_wrench = B.vertcat(aero.force_N, B.cross(aero.arm_m, aero.force_N))
     return Loads(gravity, leg_wrench, aero_wrench, gravity + leg_wrench + aero_wrench)
 
 
-def _world_inertia(model: StationModel, R):
+def world_inertia_kg_m2(model: StationModel, R):
+    """I_c = R I_c,body Rᵀ (kg·m²): the inertia about the mass centre in base axes.
+
+    Parameters
+    ----------
+    model : StationModel
+        The station.
+    R : array_like or SX/MX
+        Rotation of the working body (3×3).
+
+    Returns
+    -------
+    numpy.ndarray or casadi.SX/MX
+        I_c (3×3) in kg·m².
+    """
     return B.matmul(B.matmul(R, np.asarray(model.mass.inertia_com_kg_m2, dtype=float)), R.T)
 
 
@@ -642,7 +588,7 @@ def mass_matrix(model: StationModel, R):
     """
     m = model.mass.mass_kg
     S = skew(mass_centre_arm_m(model, R))
-    Ip = _world_inertia(model, R) + m * B.matmul(S.T, S)
+    Ip = world_inertia_kg_m2(model, R) + m * B.matmul(S.T, S)
     if B.is_symbolic(S, Ip):
         return ca.vertcat(ca.horzcat(m * ca.DM.eye(3), -m * S), ca.horzcat(m * S, Ip))
     return np.block([[m * np.eye(3), -m * S], [m * S, Ip]])
@@ -670,7 +616,7 @@ def accelerations(model: StationModel, motion: BodyMotion, wrench):
     m = model.mass.mass_kg
     R, omega = motion.R, motion.omega_rad_s
     r = mass_centre_arm_m(model, R)
-    Ic = _world_inertia(model, R)
+    Ic = world_inertia_kg_m2(model, R)
     Ip_omega = B.matmul(Ic, omega) + m * B.cross(r, B.cross(omega, r))
     force = wrench[0:3] - m * B.cross(omega, B.cross(omega, r))
     moment = wrench[3:6] - B.cross(omega, Ip_omega)
@@ -705,81 +651,3 @@ def state_derivative(model: StationModel, x, controls, wind):
     loads = body_loads(model, motion, controls, wind)
     a_p, omega_dot = accelerations(model, motion, loads.total)
     return B.vertcat(x[6:9], rpy_rates_rad_s(x[3:6], x[9:12]), a_p, omega_dot)
-
-
-# --- energy bookkeeping -----------------------------------------------------------------------
-
-
-def energies(model: StationModel, x, controls) -> Energies:
-    """Kinetic ½ m|v_c|² + ½ ωᵀ I_c ω, gravity m g z_c and Σ leg_potential_J (J).
-
-    Parameters
-    ----------
-    model : StationModel
-        The station.
-    x : array_like or SX/MX
-        The 12-state [p (m); roll, pitch, yaw (rad); v_p (m/s); ω (rad/s)].
-    controls : array_like or SX/MX
-        [u (-); l_c (6, m)]: windage and preloads.
-
-    Returns
-    -------
-    Energies
-        The three energies in J.
-    """
-    x, controls = common_kind(checked_vector("x", x, STATE_SIZE),
-                              checked_vector("controls", controls, CONTROL_SIZE))
-    motion = motion_from_state(x)
-    m = model.mass.mass_kg
-    r = mass_centre_arm_m(model, motion.R)
-    v_c = _point_velocity(motion, r)
-    omega = motion.omega_rad_s
-    kinetic = 0.5 * m * B.dot(v_c, v_c) + 0.5 * B.dot(omega, B.matmul(
-        _world_inertia(model, motion.R), omega))
-    gravity = m * GRAVITY_M_S2 * (motion.p_m[2] + r[2])
-    L = leg_lengths_m(model.geometry, motion.p_m, motion.R)
-    potential = sum(leg_potential_J(leg, L[i], controls[1 + i]) for i, leg in enumerate(model.legs))
-    return Energies(kinetic, gravity, potential)
-
-
-def powers(model: StationModel, x, controls, wind, preload_rates_m_s=0.0) -> Powers:
-    """Power flows (W) at state x: aerodynamic F·v_ac, PTO, electrical, friction, preload.
-
-    PTO, electrical and friction from the legs module; the preload actuator's
-    Σ k_i (L_i − L_free,i + l_c,i) l̇_c,i.
-
-    Parameters
-    ----------
-    model : StationModel
-        The station.
-    x : array_like or SX/MX
-        The 12-state [p (m); roll, pitch, yaw (rad); v_p (m/s); ω (rad/s)].
-    controls : array_like or SX/MX
-        [u (-); l_c (6, m)]: windage and preloads.
-    wind : array_like or SX/MX
-        [V (m/s) at the shear reference height, α (rad)].
-    preload_rates_m_s : float, array_like or SX/MX, optional
-        Preload rates l̇_c in m/s (a scalar or 6).
-
-    Returns
-    -------
-    Powers
-        The power flows in W.
-    """
-    rates_lc = controls_vector(0.0, preload_rates_m_s)[1:]
-    x, controls, wind, rates_lc = common_kind(checked_vector("x", x, STATE_SIZE),
-                                        checked_vector("controls", controls, CONTROL_SIZE),
-                                        checked_vector("wind", wind, WIND_SIZE), rates_lc)
-    motion = motion_from_state(x)
-    aero = aerodynamic_load(model, motion, controls[0], wind)
-    legs = _leg_state(model, motion, controls[1:7])
-    pto = electrical = friction = preload = 0.0
-    for i, leg in enumerate(model.legs):
-        rate = legs.rates_m_s[i]
-        pto = pto + pto_power_W(leg, rate)
-        electrical = electrical + electrical_power_W(leg, rate)
-        friction = friction + friction_power_W(leg, rate)
-        stretch = legs.lengths_m[i] - leg.free_length_m + controls[1 + i]
-        preload = preload + leg.stiffness_N_m * stretch * rates_lc[i]
-    return Powers(B.dot(aero.force_N, aero.centre_velocity_m_s), pto, electrical, friction,
-                  preload)

@@ -11,6 +11,8 @@ Conventions (project-wide):
   between C1Y0 and O01Y01): the downwind unit vector is ``Rz(α)·Ŷ0 = (−sin α, cos α, 0)``.
 * A tilt φ > 0 leans the mast top downwind: ``R_tilt = Rz(α)·Rx(−φ)·Rz(α)ᵀ``, a rotation about
   the horizontal axis normal to the wind plane Q (seed 000 Fig. 3).
+* ZYX attitude rates: ω = E(rpy)·[ṙoll, ṗitch, ẏaw] and its inverse (:func:`angular_velocity_rad_s`,
+  :func:`rpy_rates_rad_s`); :func:`tilt_angle_rad` is the angle of R ẑ from the vertical.
 
 Numeric inputs return numpy arrays (vectors 1-D, matrices 2-D); any symbolic input returns a
 CasADi matrix (vectors as columns).
@@ -21,7 +23,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from sailopt.backend import arctan2, cos, dot, if_else, is_symbolic, sin, sqrt
+from sailopt.backend import arctan2, cos, dot, if_else, is_symbolic, sin, sqrt, vertcat
 
 _ORTHONORMAL_TOL = 1e-6
 
@@ -334,3 +336,63 @@ def wrap_angle_rad(angle_rad):
         return wrapped
     wrapped = float(wrapped)
     return np.pi if wrapped <= -np.pi else wrapped
+
+
+# --- ZYX attitude rates and the tilt of an axis ----------------------------------------------
+
+
+def angular_velocity_rad_s(rpy_rad, rpy_rates_rad_s):
+    """ω (base frame, rad/s) = E(rpy)·[ṙoll, ṗitch, ẏaw] for R = Rz(ψ)Ry(θ)Rx(φ).
+
+    Parameters
+    ----------
+    rpy_rad, rpy_rates_rad_s : array_like or SX/MX
+        Roll, pitch, yaw (rad) and their rates (rad/s).
+
+    Returns
+    -------
+    numpy.ndarray or casadi.SX/MX
+        ω (3) in rad/s.
+    """
+    _, th, psi = (rpy_rad[i] for i in range(3))
+    dr, dp, dy = (rpy_rates_rad_s[i] for i in range(3))
+    cp, sp, ct, st = cos(psi), sin(psi), cos(th), sin(th)
+    return vertcat(cp * ct * dr - sp * dp, sp * ct * dr + cp * dp, -st * dr + dy)
+
+
+def rpy_rates_rad_s(rpy_rad, omega_rad_s):
+    """[ṙoll, ṗitch, ẏaw] (rad/s) = E(rpy)⁻¹ ω; singular only at pitch = ±90°.
+
+    Parameters
+    ----------
+    rpy_rad, omega_rad_s : array_like or SX/MX
+        Roll, pitch, yaw (rad) and ω (rad/s, base frame).
+
+    Returns
+    -------
+    numpy.ndarray or casadi.SX/MX
+        The rates (3) in rad/s.
+    """
+    _, th, psi = (rpy_rad[i] for i in range(3))
+    wx, wy, wz = (omega_rad_s[i] for i in range(3))
+    cp, sp = cos(psi), sin(psi)
+    horizontal = cp * wx + sp * wy
+    roll_rate = horizontal / cos(th)
+    return vertcat(roll_rate, -sp * wx + cp * wy, wz + sin(th) * roll_rate)
+
+
+def tilt_angle_rad(R):
+    """Angle between the mast axis R ẑ and the vertical (rad, ≥ 0).
+
+    Parameters
+    ----------
+    R : array_like or SX/MX
+        Rotation of the working body (3×3).
+
+    Returns
+    -------
+    float or SX/MX
+        The tilt in rad.
+    """
+    n = R[:, 2]
+    return arctan2(sqrt(n[0] * n[0] + n[1] * n[1]), n[2])

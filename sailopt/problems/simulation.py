@@ -38,15 +38,13 @@ from sailopt.physics.dynamics import (
     body_loads,
     controls_vector,
     effective_windage,
-    energies,
     leg_state,
     motion_from_state,
-    powers,
     state_derivative,
-    tilt_angle_rad,
 )
+from sailopt.physics.energy import energies, powers
 from sailopt.physics.planar import PLANAR_STATE_SIZE, planar_motion, planar_state_derivative
-from sailopt.physics.rotations import downwind_unit_vector, rotation_from_rpy
+from sailopt.physics.rotations import downwind_unit_vector, rotation_from_rpy, tilt_angle_rad
 from sailopt.problems.jit import compiled as jit_compiled
 
 WindageLaw = Callable[[StationModel, BodyMotion, object], object]
@@ -186,7 +184,7 @@ def in_phase_windage_law(width_m_s: float = 0.05,
 class SimulationResult:
     """Sampled trajectory on t_k = k·dt (arrays with N + 1 rows; per-leg arrays N + 1 × 6).
 
-    Powers and energies as in :mod:`sailopt.physics.dynamics`; ``*_work_J`` are the running
+    Powers and energies as in :mod:`sailopt.physics.energy`; ``*_work_J`` are the running
     integrals of the powers from the integrator (RK4 stages or CVODES), the preload power uses
     the forward preload rate of each step (the last sample repeats the last step's rate).
 

@@ -53,14 +53,12 @@ from sailopt.physics.dynamics import (
     STATE_SIZE,
     StationModel,
     aerodynamic_load,
-    energies,
     leg_state,
     motion_from_state,
-    powers,
     state_derivative,
-    tilt_angle_rad,
 )
-from sailopt.physics.rotations import downwind_unit_vector, rotation_from_rpy
+from sailopt.physics.energy import energies, powers
+from sailopt.physics.rotations import downwind_unit_vector, rotation_from_rpy, tilt_angle_rad
 from sailopt.physics.tilt import ModelConstants, phase_locked_windage, tilt_axis, tilt_leg_rates
 from sailopt.problems.jit import CompilationUnavailable
 from sailopt.problems.jit import compiled as jit_compiled

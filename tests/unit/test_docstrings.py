@@ -23,7 +23,8 @@ import sailopt  # noqa: E402
 
 CONVERTED = (
     "sailopt.api", "sailopt.backend", "sailopt.errors",
-    "sailopt.physics.body", "sailopt.physics.dynamics", "sailopt.physics.iec_wind",
+    "sailopt.physics.body", "sailopt.physics.dynamics", "sailopt.physics.energy",
+    "sailopt.physics.iec_wind",
     "sailopt.physics.inputs", "sailopt.physics.legs", "sailopt.physics.platform_geometry",
     "sailopt.physics.limits", "sailopt.physics.planar", "sailopt.physics.platform",
     "sailopt.physics.platform_symmetry", "sailopt.physics.rotations", "sailopt.physics.sail",

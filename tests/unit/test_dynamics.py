@@ -12,9 +12,16 @@ from sailopt.physics import dynamics as D
 from sailopt.physics import planar as P
 from sailopt.physics.aero import RingWingAero, SeedConstantAero
 from sailopt.physics.body import GRAVITY_M_S2, MassProperties
+from sailopt.physics.energy import energies, powers
 from sailopt.physics.legs import LegModel
 from sailopt.physics.platform_geometry import PlatformGeometry
-from sailopt.physics.rotations import rotation_from_rpy, skew, tilt_rotation
+from sailopt.physics.rotations import (
+    angular_velocity_rad_s,
+    rotation_from_rpy,
+    rpy_rates_rad_s,
+    skew,
+    tilt_rotation,
+)
 
 RHO = 1.225
 
@@ -48,15 +55,15 @@ def test_numpy_and_casadi_agree(symbol):
     X, U, W = symbol.sym("x", 12), symbol.sym("u", 7), symbol.sym("w", 2)
     rates = np.array([0.01, -0.02, 0.0, 0.03, 0.0, 0.005])
     f = ca.Function("f", [X, U, W], [D.state_derivative(model, X, U, W),
-                                     ca.vertcat(*D.energies(model, X, U)),
-                                     ca.vertcat(*D.powers(model, X, U, W, rates))])
+                                     ca.vertcat(*energies(model, X, U)),
+                                     ca.vertcat(*powers(model, X, U, W, rates))])
     for seed in range(3):
         x, u, w = random_inputs(seed)
         xdot, e, p = (np.asarray(v).ravel() for v in f(x, u, w))
         np.testing.assert_allclose(xdot, D.state_derivative(model, x, u, w), rtol=1e-12,
                                    atol=1e-11)
-        np.testing.assert_allclose(e, list(D.energies(model, x, u)), rtol=1e-12)
-        np.testing.assert_allclose(p, list(D.powers(model, x, u, w, rates)), rtol=1e-12,
+        np.testing.assert_allclose(e, list(energies(model, x, u)), rtol=1e-12)
+        np.testing.assert_allclose(p, list(powers(model, x, u, w, rates)), rtol=1e-12,
                                    atol=1e-12)
 
 
@@ -119,10 +126,10 @@ def test_energy_rate_equals_power_balance():
     at a random state: the powers are the exact energy flows of the equations of motion."""
     model = make_model()
     X, U, W, Lr = ca.SX.sym("x", 12), ca.SX.sym("u", 7), ca.SX.sym("w", 2), ca.SX.sym("lr", 6)
-    E = D.energies(model, X, U).total_J
+    E = energies(model, X, U).total_J
     dE = ca.jtimes(E, ca.vertcat(X, U), ca.vertcat(D.state_derivative(model, X, U, W),
                                                     0.0, Lr))
-    pw = D.powers(model, X, U, W, Lr)
+    pw = powers(model, X, U, W, Lr)
     f = ca.Function("f", [X, U, W, Lr], [dE, pw.aero_W - pw.pto_W - pw.friction_W + pw.preload_W,
                                           pw.pto_W])
     for seed in range(3):
@@ -138,8 +145,8 @@ def test_attitude_kinematics_inverse_and_finite_difference():
     rpy_rates_rad_s inverts it."""
     rpy = np.array([0.2, -0.3, 1.1])
     rates = np.array([0.5, -0.2, 0.7])
-    omega = D.angular_velocity_rad_s(rpy, rates)
-    np.testing.assert_allclose(D.rpy_rates_rad_s(rpy, omega), rates, rtol=1e-13)
+    omega = angular_velocity_rad_s(rpy, rates)
+    np.testing.assert_allclose(rpy_rates_rad_s(rpy, omega), rates, rtol=1e-13)
     h = 1e-6
     Rdot = (rotation_from_rpy(*(rpy + h * rates)) - rotation_from_rpy(*(rpy - h * rates))) / (2 * h)
     np.testing.assert_allclose(Rdot @ rotation_from_rpy(*rpy).T, skew(omega), atol=1e-9)

@@ -11,7 +11,8 @@ import scipy.linalg
 from sailopt.bench.simulation import benchmark_station
 from sailopt.errors import NotConvergedError
 from sailopt.physics import planar as P
-from sailopt.physics.dynamics import controls_vector, powers
+from sailopt.physics.dynamics import controls_vector
+from sailopt.physics.energy import powers
 from sailopt.physics.limits import drag_device_power_coefficient_max, wind_power_W
 from sailopt.problems.collocation import floquet as F
 from sailopt.problems.collocation.periodic import (
