@@ -15,6 +15,7 @@ is a thin caller of :func:`run`.
 
 from __future__ import annotations
 
+import sys
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -370,7 +371,12 @@ def _verify_in_3d(outcome, result_dir: Path, quiet: bool, execution) -> None:
         verify,
     )
 
-    report = verify(result_dir, quick=outcome.bundle.result["study"]["verification"] == "steady",
+    quick = outcome.bundle.result["study"]["verification"] == "steady"
+    if not quiet:  # the runs' count follows as run_points' bar
+        sys.stderr.write("  3-D verification: a settled steady run per bin"
+                         + ("" if quick else ", the NTM and EOG runs") + "\n")
+        sys.stderr.flush()
+    report = verify(result_dir, quick=quick,
                     execution=Execution(workers=execution.workers, scheduler=execution.scheduler,
                                         quiet=quiet))
     rec = outcome.bundle.result

@@ -280,8 +280,35 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+class _LineEnds:
+    """stderr as the progress output sees it, remembering whether the last text written ended
+    its line: a run that fails while a progress line is open gets that line ended before its
+    error message, which then starts on a line of its own."""
+
+    def __init__(self, stream):
+        self._stream = stream
+        self.open = False
+
+    def write(self, text: str) -> int:
+        n = self._stream.write(text)
+        if text:
+            self.open = not text.endswith("\n")
+        return n
+
+    def end_line(self) -> None:
+        if self.open:
+            self._stream.write("\n")
+            self._stream.flush()
+            self.open = False
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
+    err = sys.stderr
+    lines = sys.stderr = _LineEnds(err)
     try:
         args = parser.parse_args(argv)
         if not getattr(args, "func", None):
@@ -289,11 +316,18 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         return args.func(args)
     except SailoptError as exc:
+        lines.end_line()
         print(f"error: {exc}", file=sys.stderr)
         return exc.exit_code
     except KeyboardInterrupt:
+        lines.end_line()
         print("interrupted; no result was written", file=sys.stderr)
         return 130
+    except BaseException:
+        lines.end_line()  # the traceback starts on a line of its own
+        raise
+    finally:
+        sys.stderr = err
 
 
 if __name__ == "__main__":

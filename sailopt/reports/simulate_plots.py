@@ -2,9 +2,22 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 from .figures import new_figure, plt, png_bytes
+
+
+def per_leg_columns(header: list[str], name: str, unit: str) -> list[tuple[str, str]]:
+    """(seeds' leg number, column) of the per-leg columns ``{name}_{n}{unit}`` in header order.
+    The writers name them by the seeds' legs 3–8; a result written before that numbered them
+    by position 1–6, which is leg n + 2."""
+    found = [(m[1], col) for col in header
+             if (m := re.fullmatch(re.escape(name) + r"_(\w+?)" + re.escape(unit), col))]
+    if sorted(n for n, _ in found) == [str(i) for i in range(1, 7)]:
+        return [(str(int(n) + 2), col) for n, col in found]
+    return found
 
 
 def timeseries_png(result: dict, tables: dict) -> bytes:
@@ -29,9 +42,8 @@ def timeseries_png(result: dict, tables: dict) -> bytes:
     axes[1].axhline(limit, color="tab:red", ls="--", lw=0.8)
     axes[1].text(t[0], limit, " tilt limit", va="bottom", fontsize=7, color="tab:red")
     axes[1].set_ylabel("tilt (deg)")
-    for i in range(1, 7):
-        axes[2].plot(t, col[f"leg_forces_{i}_N"] / 1e3, lw=0.8,
-                     label=f"leg {i + 2} (column {i})")
+    for leg, name in per_leg_columns(header, "leg_forces", "_N"):
+        axes[2].plot(t, col[name] / 1e3, lw=0.8, label=f"leg {leg}")
     axes[2].set_ylabel("leg force (kN)\n+ compression")
     axes[2].legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     for key, label in (("aero_power_W", "aerodynamic"), ("pto_power_W", "PTO"),
@@ -62,9 +74,8 @@ def control_log_png(result: dict, tables: dict) -> bytes:
         axes[0].axhline(y, color=colour, ls="--", lw=0.8)
         axes[0].text(t[0], y, f" {name}", va="bottom", fontsize=7, color=colour)
     axes[0].set_ylabel("tilt in wind plane (deg)\n+ downwind")
-    for i in range(1, 7):
-        axes[1].plot(t, np.asarray(col[f"preload_cmd_{i}_m"], dtype=float) * 1e3, lw=0.8,
-                     label=f"leg {i + 2} (column {i})")
+    for leg, name in per_leg_columns(header, "preload_cmd", "_m"):
+        axes[1].plot(t, np.asarray(col[name], dtype=float) * 1e3, lw=0.8, label=f"leg {leg}")
     axes[1].set_ylabel("preload command (mm)")
     axes[1].legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     axes[2].plot(t, np.asarray(col["return_moment_target_Nm"], dtype=float) / 1e3, color="tab:purple")

@@ -7,6 +7,8 @@ condition number by SVD), not only with the NLP's own expressions."""
 from __future__ import annotations
 
 import math
+import sys
+import time
 from pathlib import Path
 from typing import NamedTuple
 
@@ -177,15 +179,77 @@ def design_start(payload: dict) -> dict:
                           payload["design"]).to_dict()
 
 
-def _start_mapper(study: DesignStudy, ex: Execution):
+class StartProgress:
+    """Progress of a design study's stages on stderr (off when ``quiet``): a line per start as
+    it begins ("2 sails, start 1 of 3 …"), ended when it returns with its IPOPT status, AEP,
+    iterations and time, then one line per stage it went through (cold start, relaxed rating,
+    warm start; the periodic homotopy's stages). ``close`` ends an open line, also when the
+    solve raised, so the next message starts on a line of its own."""
+
+    def __init__(self, quiet: bool = False, stream=None):
+        self.quiet = quiet
+        self.stream = stream if stream is not None else sys.stderr
+        self.open = False
+        self.started = 0.0
+
+    def _write(self, text: str) -> None:
+        if not self.quiet:
+            self.stream.write(text)
+            self.stream.flush()
+
+    def note(self, text: str) -> None:
+        self.close()
+        self._write(f"  design: {text}\n")
+
+    def begin(self, text: str) -> None:
+        self.close()
+        self._write(f"  design: {text} …")
+        self.open, self.started = not self.quiet, time.monotonic()
+
+    def end(self, sol: dn.DesignSolution) -> None:
+        aep = sol.outputs.get("aep_J") if isinstance(sol.outputs, dict) else None
+        figures = [sol.return_status]
+        if aep is not None:
+            figures.append(f"AEP {float(aep) / _KWH_J:.4g} kWh")
+        figures.append(f"{sum(int(st.get('iterations', 0)) for st in sol.stages)} iterations")
+        self._write(f" {', '.join(figures)} ({time.monotonic() - self.started:.1f} s)\n")
+        self.open = False
+        for st in sol.stages:
+            self._write(f"      {st.get('stage', '?')}: {st.get('status', '?')}, "
+                        f"{st.get('iterations', '?')} iterations, "
+                        f"{float(st.get('wall_time_s', 0.0)):.1f} s\n")
+
+    def close(self) -> None:
+        if self.open:
+            self._write("\n")
+            self.open = False
+
+
+def _start_mapper(study: DesignStudy, ex: Execution, progress: StartProgress,
+                  inputs: DesignInputs):
     """With ``--workers`` or ``--scheduler`` and more than one start, the starts of each sail
-    count run as Dask points (stored as they finish, so ``--resume`` redoes only missing ones);
-    otherwise None: they run here, one after another."""
+    count run as Dask points (stored as they finish, so ``--resume`` redoes only missing ones;
+    their progress is run_points' count); otherwise here, one after another, each start's
+    stages reported by ``progress`` (the same solves as the solver's own serial loop)."""
     if study.n_starts == 1 or not (ex.workers or ex.scheduler):
-        return None
+        def serial(spec: dn.DesignSpec, designs: list[dict]) -> list[dn.DesignSolution]:
+            ends = []
+            try:
+                for k, d in enumerate(designs):
+                    progress.begin(f"{spec.n_sails} sail(s), {spec.power_model} model, start "
+                                   f"{k + 1} of {len(designs)}")
+                    ends.append(dn.solve_start(spec, inputs.site, inputs.limits, inputs.bounds,
+                                               d))
+                    progress.end(ends[-1])
+            finally:
+                progress.close()
+            return ends
+
+        return serial
     study_json = study.model_dump(mode="json")
 
     def run(spec: dn.DesignSpec, designs: list[dict]) -> list[dn.DesignSolution]:
+        progress.note(f"{spec.n_sails} sail(s): {len(designs)} starts on the Dask workers")
         payloads = [{"study": study_json, "n_sails": spec.n_sails,
                      "design": {k: float(v) for k, v in d.items()}} for d in designs]
         done = run_points("design-start", payloads, design_start, ex)
@@ -197,11 +261,16 @@ def _start_mapper(study: DesignStudy, ex: Execution):
 def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = False,
                execution: Execution | None = None, **_options):
     ex = execution or Execution(quiet=quiet)
-    specs, site, limits, bounds, start = problem_inputs(study)
+    inputs = problem_inputs(study)
+    specs, site, limits, bounds, start = inputs
+    progress = StartProgress(ex.quiet)
     with build.section("design"):
         best, sols = dn.best_over_sail_counts(specs, site, limits, bounds, start,
                                               n_starts=study.n_starts,
-                                              map_starts=_start_mapper(study, ex))
+                                              map_starts=_start_mapper(study, ex, progress,
+                                                                         inputs))
+    if best is not None and len(sols) > 1:
+        progress.note(f"kept {best.n_sails} sail(s)")
     shown = best or min(sols, key=lambda s: sum(e for _, e in s.violations()))
     spec = specs[[s.n_sails for s in sols].index(shown.n_sails)]
     return design_outcome(study, spec, shown, sols)
@@ -326,8 +395,9 @@ def _common_tables(bundle: ResultBundle, shown, sols, study, spec, pose_rows) ->
                      [[v, float(out["power_W"][j]), share] for j, (v, share) in
                       enumerate(zip(spec.bin_speeds_m_s, _aep_shares(study, spec, out),
                                     strict=True))])
-    bundle.add_table("legs_at_poses", ["alpha_deg", "tilt_deg", *[f"L{i}_m" for i in
-                                                                  range(1, 7)],
+    # legs by the platform's names, the seeds' 3–8 (as the sizing CSVs number them)
+    legs = shown.design(model_constants(study)).platform().leg_names
+    bundle.add_table("legs_at_poses", ["alpha_deg", "tilt_deg", *[f"L{n}_m" for n in legs],
                                        "condition_number"], pose_rows)
     bundle.add_log("solver_stats", ["n_sails", "stage", "status", "iterations", "wall_time_s"],
                    [[s.n_sails, st["stage"], st["status"], st["iterations"], st["wall_time_s"]]

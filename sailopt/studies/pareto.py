@@ -51,8 +51,10 @@ def _stored_points(folders: list[Path], n_sails: int, key: dict) -> list[FrontPo
     return out
 
 
-def pareto_chain(payload: dict, base_dir: Path | None = None, store: Path | None = None) -> dict:
-    """All ε points of one sail count (a pure function of the payload and the stored points)."""
+def pareto_chain(payload: dict, base_dir: Path | None = None, store: Path | None = None,
+                 progress=None) -> dict:
+    """All ε points of one sail count (a pure function of the payload and the stored points);
+    ``progress(n_done)`` is called as each point is kept (reused ones included)."""
     study = parse_study_dict(payload["study"], "pareto chain")
     n = int(payload["n_sails"])
     specs, site, limits, bounds, start = problem_inputs(study)
@@ -66,6 +68,8 @@ def pareto_chain(payload: dict, base_dir: Path | None = None, store: Path | None
             atomic_write_text(_point_file(store, n, i),
                               sealed_text({"key": key, "point": point.to_dict()}))
         done_and_new.append(point)
+        if progress is not None:
+            progress(len(done_and_new))
 
     done_and_new = []
     for point in done:  # reused points go into the new store too: the result keeps every point
@@ -105,8 +109,14 @@ def run_pareto(study: ParetoStudy, base_dir: Path | None = None, quiet: bool = F
             folders = [store, ex.out_dir / "points"] if store is not None else []
             done = _stored_points(folders, n, key) if ex.resume else []
             reused += len(done)
-            res = pareto_chain({"study": study_json, "n_sails": n,
-                                "done": [p.to_dict() for p in done]}, base_dir, store)
+            bar = build.ProgressBar(f"budgets solved, {n} sail(s)", len(study.pareto.values()),
+                                    quiet=ex.quiet)
+            try:
+                res = pareto_chain({"study": study_json, "n_sails": n,
+                                    "done": [p.to_dict() for p in done]}, base_dir, store,
+                                   progress=bar.update)
+            finally:
+                bar.close()
             chains[n] = [FrontPoint.from_dict(d) for d in res["points"]]
     return pareto_outcome(study, chains, reused)
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from types import SimpleNamespace
@@ -395,7 +396,9 @@ def simulation_outcome(study, station: Station, res: SimulationResult | Decimate
         table = res.samples
     else:
         table = res.every(every)  # the same rows as every row's list, sliced
-    bundle.add_table("timeseries", table.csv_header(), table.to_csv_rows())
+    bundle.add_table("timeseries", seeds_leg_columns(table.csv_header(),
+                                                     model.geometry.leg_names),
+                     table.to_csv_rows())
     text = "\n".join([
         f"simulate study '{study.name}': {study.wind.kind} wind {v_mean:.3g} m/s, "
         f"{sim_cfg.duration_s:g} s",
@@ -407,3 +410,19 @@ def simulation_outcome(study, station: Station, res: SimulationResult | Decimate
           for c in cons],
         "  physics audit:", "    " + format_audit(lines).replace("\n", "\n    ")])
     return StudyOutcome(bundle, text, ok=not failures, failures=failures)
+
+
+_PER_LEG_COLUMN = re.compile(r"^(preloads|leg_lengths|leg_rates|leg_forces)_([1-6])(_m_s|_m|_N)$")
+
+
+def seeds_leg_columns(header: list[str], leg_names) -> list[str]:
+    """The per-leg columns of a time series named by the platform's leg names (the seeds'
+    numbering 3–8 by default, as in the sizing and design CSVs: ``leg_forces_3_N`` is leg 3),
+    not by their position 1–6; every other column as it is."""
+    names = [str(n) for n in leg_names]
+
+    def renamed(col: str) -> str:
+        m = _PER_LEG_COLUMN.match(col)
+        return col if m is None else f"{m[1]}_{names[int(m[2]) - 1]}{m[3]}"
+
+    return [renamed(c) for c in header]
