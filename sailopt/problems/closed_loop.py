@@ -42,7 +42,9 @@ from .preload import (
     wind_frame_rows,
     zero_preload_forces_N,
 )
-from .simulation import DecimatedRun, RunStream, SimulationResult, StationSimulator
+from .run_stream import RunStream
+from .simulation import StationSimulator
+from .simulation_result import DecimatedRun, SimulationResult
 
 N_WORK = 5
 _BLOCK_STEPS = 2000

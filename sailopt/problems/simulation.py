@@ -10,6 +10,10 @@ The energy flows ∫P_aero, ∫P_PTO, ∫P_elec, ∫P_friction, ∫P_preload are
 by the same RK4 stages, which makes the energy balance close to the integrator's order.
 ``method="cvodes"`` replaces the RK4 step by CasADi's ``integrator('cvodes')`` on each step (the
 same linear input interpolation), for a check of the fixed-step result against an adaptive BDF.
+The steps are built in :mod:`sailopt.problems.step_functions`; a run's record is a
+:class:`~sailopt.problems.simulation_result.SimulationResult` or, streamed through a
+:class:`~sailopt.problems.run_stream.RunStream`, a
+:class:`~sailopt.problems.simulation_result.DecimatedRun`.
 
 The windage is a control law: a CasADi-compatible function ``law(model, motion, wind)`` of the
 body motion (:class:`~sailopt.physics.dynamics.BodyMotion`) and the wind, e.g.
@@ -20,7 +24,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, fields
 
 import casadi as ca
 import numpy as np
@@ -29,7 +32,6 @@ from sailopt import backend as B
 from sailopt.errors import NotConvergedError
 from sailopt.physics.body import GRAVITY_M_S2
 from sailopt.physics.dynamics import (
-    STATE_NAMES,
     STATE_SIZE,
     BodyMotion,
     StationModel,
@@ -46,10 +48,11 @@ from sailopt.physics.energy import energies, powers
 from sailopt.physics.planar import PLANAR_STATE_SIZE, planar_motion, planar_state_derivative
 from sailopt.physics.rotations import downwind_unit_vector, rotation_from_rpy, tilt_angle_rad
 from sailopt.problems.jit import compiled as jit_compiled
+from sailopt.problems.run_stream import RunStream
+from sailopt.problems.simulation_result import N_INPUT, N_WORK, DecimatedRun, SimulationResult
+from sailopt.problems.step_functions import call_buffered, cvodes_step_function, rk4_step_function
 
 WindageLaw = Callable[[StationModel, BodyMotion, object], object]
-_N_WORK = 5  # aero, PTO, electrical, friction, preload
-_N_INPUT = 8  # wind [V, α] and six preloads
 _CHUNK = 2000  # steps per mapaccum call: building one for 10⁵ steps costs more than running it
 
 
@@ -180,189 +183,6 @@ def in_phase_windage_law(width_m_s: float = 0.05,
     return law
 
 
-@dataclass(frozen=True)
-class SimulationResult:
-    """Sampled trajectory on t_k = k·dt (arrays with N + 1 rows; per-leg arrays N + 1 × 6).
-
-    Powers and energies as in :mod:`sailopt.physics.energy`; ``*_work_J`` are the running
-    integrals of the powers from the integrator (RK4 stages or CVODES), the preload power uses
-    the forward preload rate of each step (the last sample repeats the last step's rate).
-
-    Parameters
-    ----------
-    time_s : numpy.ndarray
-        t_k in s.
-    state : numpy.ndarray
-        The 12-state of :mod:`sailopt.physics.dynamics` (SI).
-    wind_speed_m_s, wind_direction_rad : numpy.ndarray
-        Wind in m/s and rad.
-    windage : numpy.ndarray
-        The exposed fraction after the control law and the high-wind fold (-).
-    preloads_m, leg_lengths_m, leg_rates_m_s, leg_forces_N : numpy.ndarray
-        Per leg: preloads (m), lengths (m), rates (m/s), forces (N).
-    tilt_rad : numpy.ndarray
-        The angle between the mast axis and the vertical (rad).
-    aero_power_W, pto_power_W, electrical_power_W, friction_power_W, preload_power_W : numpy.ndarray
-        Powers in W.
-    kinetic_energy_J, gravity_energy_J, leg_potential_energy_J : numpy.ndarray
-        Energies in J.
-    aero_work_J, pto_work_J, electrical_work_J, friction_work_J, preload_work_J : numpy.ndarray
-        Works in J.
-    """
-
-    time_s: np.ndarray
-    state: np.ndarray
-    wind_speed_m_s: np.ndarray
-    wind_direction_rad: np.ndarray
-    windage: np.ndarray
-    preloads_m: np.ndarray
-    leg_lengths_m: np.ndarray
-    leg_rates_m_s: np.ndarray
-    leg_forces_N: np.ndarray
-    tilt_rad: np.ndarray
-    aero_power_W: np.ndarray
-    pto_power_W: np.ndarray
-    electrical_power_W: np.ndarray
-    friction_power_W: np.ndarray
-    preload_power_W: np.ndarray
-    kinetic_energy_J: np.ndarray
-    gravity_energy_J: np.ndarray
-    leg_potential_energy_J: np.ndarray
-    aero_work_J: np.ndarray
-    pto_work_J: np.ndarray
-    electrical_work_J: np.ndarray
-    friction_work_J: np.ndarray
-    preload_work_J: np.ndarray
-
-    @property
-    def mechanical_energy_J(self) -> np.ndarray:
-        """Kinetic + gravity + leg potential energy (J)."""
-        return self.kinetic_energy_J + self.gravity_energy_J + self.leg_potential_energy_J
-
-    @property
-    def energy_balance_residual_J(self) -> np.ndarray:
-        """ΔE_mech + W_PTO + W_friction − W_preload − W_aero (J): zero for an exact integration."""
-        return (self.mechanical_energy_J - self.mechanical_energy_J[0] + self.pto_work_J
-                + self.friction_work_J - self.preload_work_J - self.aero_work_J)
-
-    def csv_header(self) -> list[str]:
-        """Column names (with units) of :meth:`to_csv_rows`; per-leg columns numbered 1–6.
-
-        Returns
-        -------
-        list of str
-            The names.
-        """
-        header = []
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if f.name == "state":
-                header += [f"state_{name}" for name in STATE_NAMES]
-            elif value.ndim == 2:
-                header += [_leg_column(f.name, i) for i in range(value.shape[1])]
-            else:
-                header.append(f.name)
-        return header
-
-    def to_csv_rows(self) -> list[list[float]]:
-        """One row per sample, columns as :meth:`csv_header` (for ``ResultBundle.add_table``).
-
-        Returns
-        -------
-        list of list of float
-            The rows (SI).
-        """
-        columns = [getattr(self, f.name) for f in fields(self)]
-        table = np.column_stack([c if c.ndim == 2 else c[:, None] for c in columns])
-        return table.tolist()
-
-    def every(self, every: int) -> SimulationResult:
-        """Samples 0, every, 2·every, … of this result (the same values, fewer rows).
-
-        Parameters
-        ----------
-        every : int
-            The stride (≥ 1).
-
-        Returns
-        -------
-        SimulationResult
-            The decimated result.
-        """
-        if not (isinstance(every, int | np.integer) and every >= 1):
-            raise ValueError(f"every must be an integer >= 1, got {every!r}")
-        return SimulationResult(**{f.name: getattr(self, f.name)[::every] for f in fields(self)})
-
-
-@dataclass(frozen=True)
-class DecimatedRun:
-    """A run of N steps whose samples were kept only every ``every`` steps.
-
-    With the figures a study needs at full resolution, so that its memory grows with N by 56 bytes
-    a step (seven series), not by the ~430 of every column
-    (:meth:`StationSimulator.simulate_decimated`). Every figure equals, bit for bit, the same
-    figure of :meth:`StationSimulator.simulate`'s full result.
-
-    Parameters
-    ----------
-    samples : SimulationResult
-        The rows at steps 0, every, 2·every, … (their own times).
-    every : int
-        The stride.
-    step_s : float
-        Step in s.
-    n_steps : int
-        N.
-    windage : numpy.ndarray
-        (-) at all N + 1 samples.
-    aero_work_J, pto_work_J, electrical_work_J, friction_work_J, preload_work_J : numpy.ndarray
-        (J, as in :class:`SimulationResult`) at all N + 1 samples.
-    tilt_max_rad : float
-        Largest tilt in rad over all samples.
-    leg_length_min_m, leg_length_max_m : float
-        Extreme leg lengths in m.
-    leg_force_abs_max_N : float
-        Largest |leg force| in N.
-    energy_balance_residual_abs_max_J : float
-        The largest |ΔE_mech + W_PTO + W_friction − W_preload − W_aero| in J.
-    electrical_power_W : numpy.ndarray
-        (W) at all N + 1 samples.
-    preload_min_m, preload_max_m : float
-        Extreme preloads in m.
-    """
-
-    samples: SimulationResult
-    every: int
-    step_s: float
-    n_steps: int
-    windage: np.ndarray
-    aero_work_J: np.ndarray
-    pto_work_J: np.ndarray
-    electrical_work_J: np.ndarray
-    friction_work_J: np.ndarray
-    preload_work_J: np.ndarray
-    tilt_max_rad: float
-    leg_length_min_m: float
-    leg_length_max_m: float
-    leg_force_abs_max_N: float
-    energy_balance_residual_abs_max_J: float
-    electrical_power_W: np.ndarray
-    preload_min_m: float
-    preload_max_m: float
-
-    @property
-    def time_s(self) -> np.ndarray:
-        """Times of all N + 1 samples (s)."""
-        return self.step_s * np.arange(self.n_steps + 1)
-
-
-def _leg_column(name: str, leg: int) -> str:
-    for unit in ("_m_s", "_m", "_N"):
-        if name.endswith(unit):
-            return f"{name[: -len(unit)]}_{leg + 1}{unit}"
-    return f"{name}_{leg + 1}"
-
-
 def _series(name: str, value, n_samples: int, width: int | None = None,
             copy: bool = True) -> np.ndarray:
     """``value`` checked and shaped to one row per sample; ``copy=False`` leaves a scalar or a
@@ -420,7 +240,7 @@ class StationSimulator:
         self.n_dynamic = STATE_SIZE + (windage_rate_max_per_s is not None)
         """Rows of the augmented state before the five work integrals: the 12-state, plus the
         actuator's windage u_a when the actuator is modelled."""
-        self.n_augmented = self.n_dynamic + _N_WORK
+        self.n_augmented = self.n_dynamic + N_WORK
         x = ca.SX.sym("x", self.n_dynamic)
         lc = ca.SX.sym("lc", 6)
         lc_rate = ca.SX.sym("lc_rate", 6)
@@ -454,7 +274,7 @@ class StationSimulator:
             "outputs", [x, lc, lc_rate, wind],
             [legs.lengths_m, legs.rates_m_s, legs.forces_N, tilt_angle_rad(R), aero.windage,
              work_rate, ca.vertcat(*en)], {"cse": True})
-        self._rk4 = rk4_step_function(self._rhs, self.n_augmented, _N_INPUT)
+        self._rk4 = rk4_step_function(self._rhs, self.n_augmented, N_INPUT)
         self.compiled = bool(compiled)
         if self.compiled:
             self._rk4 = jit_compiled(self._rk4)
@@ -479,13 +299,27 @@ class StationSimulator:
         x = np.array(xa0, dtype=float)
         for start in range(0, n, _CHUNK):
             stop = min(n, start + _CHUNK)
-            _call_buffered(self._accumulator(method, stop - start),
+            call_buffered(self._accumulator(method, stop - start),
                            [x, ins[:, start:stop], dts[:, start:stop]], [out[:, start:stop]])
             x = out[:, stop - 1].copy()
         return out
 
-    def _evaluate_outputs(self, *columns: np.ndarray) -> list[np.ndarray]:
-        """The output function on every sample, in chunks served by cached maps."""
+    def evaluate_outputs(self, *columns: np.ndarray) -> list[np.ndarray]:
+        """The output function on every sample, in chunks served by cached maps.
+
+        Parameters
+        ----------
+        *columns : numpy.ndarray
+            The output function's inputs, one column per sample: the dynamic states (12, or 13
+            with the windage actuator), the preloads l_c (6, m), their rates (6, m/s) and the
+            wind [V (m/s), α (rad)].
+
+        Returns
+        -------
+        list of numpy.ndarray
+            Per sample: leg lengths (6, m), rates (6, m/s), forces (6, N), tilt (rad), windage
+            (-), the five power flows (W) and the three energies (J).
+        """
         n = columns[0].shape[1]
         cols = [np.asfortranarray(c, dtype=float) for c in columns]
         outs = [np.empty((self.outputs.size1_out(i), n), order="F")
@@ -495,7 +329,7 @@ class StationSimulator:
             key = ("outputs", stop - start)
             if key not in self._accumulated:
                 self._accumulated[key] = self.outputs.map(stop - start)
-            _call_buffered(self._accumulated[key], [c[:, start:stop] for c in cols],
+            call_buffered(self._accumulated[key], [c[:, start:stop] for c in cols],
                            [o[:, start:stop] for o in outs])
         return outs
 
@@ -506,7 +340,7 @@ class StationSimulator:
                 step = self._rk4
             else:
                 if self._cvodes is None:
-                    self._cvodes = cvodes_step_function(self._rhs, self.n_augmented, _N_INPUT)
+                    self._cvodes = cvodes_step_function(self._rhs, self.n_augmented, N_INPUT)
                 step = self._cvodes
             self._accumulated[key] = step.mapaccum("simulate", n_steps)
         return self._accumulated[key]
@@ -631,7 +465,7 @@ class StationSimulator:
             The augmented state.
         """
         act = [self.model.windage_min] if self.n_dynamic > STATE_SIZE else []
-        return np.concatenate([np.asarray(x0, dtype=float), act, np.zeros(_N_WORK)])
+        return np.concatenate([np.asarray(x0, dtype=float), act, np.zeros(N_WORK)])
 
     def integrate_samples(self, xa0, samples: np.ndarray, step_s: float,
                           method: str = "rk4") -> np.ndarray:
@@ -688,7 +522,7 @@ class StationSimulator:
         speed, direction, lc = samples[:, 0], samples[:, 1], samples[:, 2:8]
         lc_rate = np.diff(lc, axis=0) / step_s
         lc_rate = np.vstack([lc_rate, lc_rate[-1:]]) if n else np.zeros_like(lc)
-        L, Ldot, f, tilt, windage, power, energy = self._evaluate_outputs(
+        L, Ldot, f, tilt, windage, power, energy = self.evaluate_outputs(
             xa[:self.n_dynamic], lc.T, lc_rate.T, samples[:, :2].T)
         work = xa[self.n_dynamic:]
         return SimulationResult(
@@ -700,248 +534,6 @@ class StationSimulator:
             gravity_energy_J=energy[1], leg_potential_energy_J=energy[2], aero_work_J=work[0],
             pto_work_J=work[1], electrical_work_J=work[2], friction_work_J=work[3],
             preload_work_J=work[4])
-
-
-class _DecimatingSink:
-    """What :meth:`StationSimulator.simulate_decimated` keeps of a streamed run: the rows of the
-    kept samples, windage and works at every sample, and running extremes (NaN propagates as in
-    ``np.max``)."""
-
-    _PER_LEG = ("leg_lengths_m", "leg_rates_m_s", "leg_forces_N")
-
-    def __init__(self, n_steps: int, kept: np.ndarray, step_s: float):
-        self.n, self.kept, self.step_s = n_steps, kept, step_s
-        self.windage = np.empty(n_steps + 1)
-        self.electrical = np.empty(n_steps + 1)
-        self.work = np.empty((_N_WORK, n_steps + 1))
-        m = kept.size
-        self.rows = {f.name: np.empty((m, STATE_SIZE) if f.name == "state" else
-                                      (m, 6) if f.name in (*self._PER_LEG, "preloads_m") else m)
-                     for f in fields(SimulationResult) if f.name != "time_s"}
-        self.extremes = {"tilt": -np.inf, "L_min": np.inf, "L_max": -np.inf, "f": -np.inf,
-                         "residual": -np.inf, "l_min": np.inf, "l_max": -np.inf}
-        self.mech0 = None
-
-    def add(self, start: int, sim: StationSimulator, xa: np.ndarray, samples: np.ndarray,
-            lc_rate: np.ndarray) -> None:
-        """Samples ``start`` … ``start + m − 1``: augmented states xa ((12 + 5) × m), their input
-        rows (m × 8) and preload rates (m × 6)."""
-        m = xa.shape[1]
-        L, Ldot, f, tilt, windage, power, energy = sim._evaluate_outputs(
-            xa[:sim.n_dynamic], samples[:, 2:8].T, lc_rate.T, samples[:, :2].T)
-        work = xa[sim.n_dynamic:]
-        self.windage[start:start + m] = windage.ravel()
-        self.electrical[start:start + m] = power[2]
-        self.work[:, start:start + m] = work
-        mech = energy[0] + energy[1] + energy[2]
-        if self.mech0 is None:
-            self.mech0 = mech[0]
-        residual = mech - self.mech0 + work[1] + work[3] - work[4] - work[0]
-        ext = self.extremes
-        ext["tilt"] = np.maximum(ext["tilt"], np.max(tilt))
-        ext["L_min"] = np.minimum(ext["L_min"], L.min())
-        ext["L_max"] = np.maximum(ext["L_max"], L.max())
-        ext["f"] = np.maximum(ext["f"], np.abs(f).max())
-        ext["residual"] = np.maximum(ext["residual"], np.max(np.abs(residual)))
-        ext["l_min"] = np.minimum(ext["l_min"], samples[:, 2:8].min())
-        ext["l_max"] = np.maximum(ext["l_max"], samples[:, 2:8].max())
-        lo, hi = np.searchsorted(self.kept, [start, start + m])
-        local = self.kept[lo:hi] - start
-        if local.size == 0:
-            return
-        r = self.rows
-        r["state"][lo:hi] = xa[:STATE_SIZE, local].T
-        r["wind_speed_m_s"][lo:hi] = samples[local, 0]
-        r["wind_direction_rad"][lo:hi] = samples[local, 1]
-        r["windage"][lo:hi] = windage[0, local]
-        r["preloads_m"][lo:hi] = samples[local, 2:8]
-        for name, arr in zip(self._PER_LEG, (L, Ldot, f), strict=True):
-            r[name][lo:hi] = arr[:, local].T
-        r["tilt_rad"][lo:hi] = tilt[0, local]
-        for i, name in enumerate(("aero_power_W", "pto_power_W", "electrical_power_W",
-                                  "friction_power_W", "preload_power_W")):
-            r[name][lo:hi] = power[i, local]
-        for i, name in enumerate(("kinetic_energy_J", "gravity_energy_J",
-                                  "leg_potential_energy_J")):
-            r[name][lo:hi] = energy[i, local]
-        for i, name in enumerate(("aero_work_J", "pto_work_J", "electrical_work_J",
-                                  "friction_work_J", "preload_work_J")):
-            r[name][lo:hi] = work[i, local]
-
-    def result(self, every: int) -> DecimatedRun:
-        samples = SimulationResult(time_s=self.step_s * self.kept, **self.rows)
-        ext = self.extremes
-        return DecimatedRun(
-            samples=samples, every=int(every), step_s=self.step_s, n_steps=self.n,
-            windage=self.windage, aero_work_J=self.work[0], pto_work_J=self.work[1],
-            electrical_work_J=self.work[2], friction_work_J=self.work[3],
-            preload_work_J=self.work[4], tilt_max_rad=float(ext["tilt"]),
-            leg_length_min_m=float(ext["L_min"]), leg_length_max_m=float(ext["L_max"]),
-            leg_force_abs_max_N=float(ext["f"]),
-            energy_balance_residual_abs_max_J=float(ext["residual"]),
-            electrical_power_W=self.electrical, preload_min_m=float(ext["l_min"]),
-            preload_max_m=float(ext["l_max"]))
-
-
-class _FullSink:
-    """Every sample of a run, assembled into one :class:`SimulationResult` at the end."""
-
-    def __init__(self, sim: StationSimulator, n_steps: int, step_s: float):
-        self.sim, self.step_s = sim, step_s
-        self.xa = np.empty((sim.n_augmented, n_steps + 1))
-        self.samples = np.empty((n_steps + 1, _N_INPUT))
-
-    def add(self, start, sim, xa, samples, lc_rate) -> None:
-        m = xa.shape[1]
-        self.xa[:, start:start + m] = xa
-        self.samples[start:start + m] = samples
-
-    def result(self, every=None) -> SimulationResult:
-        return self.sim.assemble_result(self.xa, self.samples, self.step_s)
-
-
-class RunStream:
-    """A run of ``n_steps`` steps handed over in consecutive blocks (:meth:`push`).
-
-    Kept whole (``every`` None: :meth:`result` is the :class:`SimulationResult` of
-    :meth:`StationSimulator.assemble_result`) or decimated (``every`` = n: a :class:`DecimatedRun`,
-    memory bounded at any run length). Both give the same figures bit for bit: each sample is
-    evaluated once, by the same output function, with the forward preload rate of its step (the
-    last sample repeats the last step's rate).
-
-    Parameters
-    ----------
-    sim : StationSimulator
-        The simulator whose output function evaluates the samples.
-    n_steps : int
-        N.
-    step_s : float
-        Step in s.
-    every : int, optional
-        The stride of kept samples; None keeps all.
-    """
-
-    def __init__(self, sim: StationSimulator, n_steps: int, step_s: float,
-                 every: int | None = None):
-        self.sim, self.n, self.step_s, self.every = sim, int(n_steps), float(step_s), every
-        self.sink = (_FullSink(sim, self.n, self.step_s) if every is None else
-                     _DecimatingSink(self.n, np.arange(0, self.n + 1, every), self.step_s))
-
-    def push(self, start: int, xa: np.ndarray, samples: np.ndarray) -> None:
-        """Samples ``start`` … ``stop`` = start + m of the run.
-
-        The block's last sample is evaluated with the next block (or here, when stop is the end).
-
-        Parameters
-        ----------
-        start : int
-            Index of the block's first sample.
-        xa : numpy.ndarray
-            Augmented states (rows × (m + 1)).
-        samples : numpy.ndarray
-            Their input rows ((m + 1) × 8: wind speed m/s, direction rad, six preloads m).
-        """
-        last = start + xa.shape[1] - 1 == self.n
-        upto = xa.shape[1] if last else xa.shape[1] - 1
-        lc_rate = np.diff(samples[:, 2:8], axis=0) / self.step_s
-        if last:
-            lc_rate = np.vstack([lc_rate, lc_rate[-1:]])
-        self.sink.add(start, self.sim, xa[:, :upto], samples[:upto], lc_rate[:upto])
-
-    def result(self) -> SimulationResult | DecimatedRun:
-        """The run, once every block is pushed.
-
-        Returns
-        -------
-        SimulationResult or DecimatedRun
-            Whole (``every`` None) or decimated.
-        """
-        return self.sink.result(self.every)
-
-
-def _call_buffered(fn: ca.Function, args: list[np.ndarray], results: list[np.ndarray]) -> None:
-    """Evaluate ``fn`` reading ``args`` and writing ``results`` in place (column-major numpy
-    views), through a CasADi FunctionBuffer: no DM is built or converted."""
-    flat_args = [np.ravel(a, order="F") for a in args]
-    flat_res = [np.ravel(r, order="F") for r in results]
-    for r, f in zip(results, flat_res, strict=True):
-        if not np.shares_memory(r, f):
-            raise RuntimeError("result views must be column-major contiguous")
-    buf, evaluate = fn.buffer()
-    for i, a in enumerate(flat_args):
-        buf.set_arg(i, memoryview(a))
-    for i, r in enumerate(flat_res):
-        buf.set_res(i, memoryview(r))
-    evaluate()
-
-
-def rk4_step_function(rhs, n_state: int, n_input: int) -> ca.Function:
-    """CasADi Function (x, [in_k; in_k+1], dt) → x_k+1: one classical RK4 step.
-
-    Of ẋ = rhs(x, in(t), in') with the inputs linear in time over the step (in' their constant
-    rate).
-
-    Parameters
-    ----------
-    rhs : callable
-        ``rhs(x, inputs, input_rates)`` building SX expressions.
-    n_state, n_input : int
-        Sizes of x and of the inputs.
-
-    Returns
-    -------
-    casadi.Function
-        The step (dt in s).
-    """
-    x = ca.SX.sym("x", n_state)
-    ends = ca.SX.sym("inputs", 2 * n_input)
-    dt = ca.SX.sym("dt")
-    start, end = ends[:n_input], ends[n_input:]
-    rate = (end - start) / dt
-
-    def f(state, fraction):
-        return rhs(state, (1.0 - fraction) * start + fraction * end, rate)
-
-    k1 = f(x, 0.0)
-    k2 = f(x + 0.5 * dt * k1, 0.5)
-    k3 = f(x + 0.5 * dt * k2, 0.5)
-    k4 = f(x + dt * k3, 1.0)
-    return ca.Function("rk4_step", [x, ends, dt], [x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)],
-                       {"cse": True})
-
-
-def cvodes_step_function(rhs, n_state: int, n_input: int, reltol: float = 1e-10,
-                         abstol: float = 1e-12) -> ca.Function:
-    """As :func:`rk4_step_function`, integrated by CasADi's ``integrator('cvodes')``.
-
-    BDF, adaptive, in the normalised step time τ = (t − t_k)/dt ∈ [0, 1].
-
-    Parameters
-    ----------
-    rhs : callable
-        ``rhs(x, inputs, input_rates)`` building SX expressions.
-    n_state, n_input : int
-        Sizes of x and of the inputs.
-    reltol, abstol : float, optional
-        CVODES tolerances.
-
-    Returns
-    -------
-    casadi.Function
-        The step (dt in s).
-    """
-    x = ca.SX.sym("x", n_state)
-    par = ca.SX.sym("par", 2 * n_input + 1)
-    tau = ca.SX.sym("tau")
-    start, end, dt = par[:n_input], par[n_input:2 * n_input], par[2 * n_input]
-    ode = dt * rhs(x, (1.0 - tau) * start + tau * end, (end - start) / dt)
-    integ = ca.integrator("cvodes_step", "cvodes", {"x": x, "p": par, "t": tau, "ode": ode},
-                          0.0, 1.0, {"abstol": abstol, "reltol": reltol})
-    x_mx = ca.MX.sym("x", n_state)
-    ends_mx = ca.MX.sym("inputs", 2 * n_input)
-    dt_mx = ca.MX.sym("dt")
-    xf = integ(x0=x_mx, p=ca.vertcat(ends_mx, dt_mx))["xf"]
-    return ca.Function("cvodes_step", [x_mx, ends_mx, dt_mx], [xf])
 
 
 def simulate_planar(model: StationModel, alpha_rad: float, s0, step_s: float, n_steps: int,

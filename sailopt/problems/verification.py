@@ -62,7 +62,8 @@ from sailopt.physics.rotations import downwind_unit_vector, rotation_from_rpy, t
 from sailopt.physics.tilt import ModelConstants, phase_locked_windage, tilt_axis, tilt_leg_rates
 from sailopt.problems.jit import CompilationUnavailable
 from sailopt.problems.jit import compiled as jit_compiled
-from sailopt.problems.simulation import rk4_step_function, static_equilibrium
+from sailopt.problems.simulation import static_equilibrium
+from sailopt.problems.step_functions import rk4_step_function
 
 __all__ = ["DesignControl", "DesignSimulator", "RunEnvelope", "SteadyRun", "Verdict",
            "VerificationLimits", "design_windage_law", "gust_record", "judge", "record_run",

@@ -27,13 +27,12 @@ from ..physics.limits import drag_device_power_coefficient_max
 from ..physics.station import Design
 from ..problems.audit import audit_power, audit_summary, format_audit
 from ..problems.simulation import (
-    DecimatedRun,
-    SimulationResult,
     StationSimulator,
     constant_windage_law,
     in_phase_windage_law,
     static_equilibrium,
 )
+from ..problems.simulation_result import DecimatedRun, SimulationResult
 from ..problems.verification import DesignControl, design_windage_law
 from . import build
 from .outcome import StudyOutcome
