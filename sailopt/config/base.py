@@ -78,7 +78,7 @@ def _path(loc: tuple) -> str:
     return out or "(top level)"
 
 
-def _show(value: Any) -> str:
+def shown_value(value: Any) -> str:
     """A given value as error messages show it: its repr, sanitised and capped."""
     return sanitised(repr(value))
 
@@ -100,10 +100,10 @@ def format_validation_error(err: ValidationError, model: type[BaseModel] | None)
         elif kind == "finite_number" or (
             isinstance(given, float) and (math.isnan(given) or math.isinf(given))
         ):
-            lines.append(f"{path}: got {_show(given)}; must be a finite number")
+            lines.append(f"{path}: got {shown_value(given)}; must be a finite number")
         else:
             msg = e["msg"]
             if msg.startswith("Value error, "):
                 msg = msg[len("Value error, "):]
-            lines.append(f"{path}: {msg} (got {_show(given)})")
+            lines.append(f"{path}: {msg} (got {shown_value(given)})")
     return lines

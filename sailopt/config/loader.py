@@ -14,7 +14,7 @@ import yaml
 from pydantic import ValidationError
 
 from ..errors import StudyInputError
-from .base import _show, format_validation_error, sanitised
+from .base import format_validation_error, sanitised, shown_value
 from .station import POLAR_BASE_DIR
 from .studies import STUDY_KINDS, StudyCommon
 
@@ -138,13 +138,14 @@ def parse_study_dict(data: Any, source: str = "<study>",
     _count_nodes(data, [MAX_NODES])
     bad_keys = [k for k in data if not isinstance(k, str)]
     if bad_keys:
-        raise StudyInputError(f"top-level keys must be text, got {_show(bad_keys[0])}", source)
+        raise StudyInputError(f"top-level keys must be text, got {shown_value(bad_keys[0])}",
+                              source)
     kind = data.get("kind")
     allowed = ", ".join(sorted(STUDY_KINDS))
     if kind is None:
         raise StudyInputError(f"kind: missing required key; allowed kinds: {allowed}", source)
     if not isinstance(kind, str) or kind not in STUDY_KINDS:
-        raise StudyInputError(f"kind: {_show(kind)} is not a study kind; allowed: {allowed}",
+        raise StudyInputError(f"kind: {shown_value(kind)} is not a study kind; allowed: {allowed}",
                               source)
     model = STUDY_KINDS[kind]
     context = None if base_dir is None else {POLAR_BASE_DIR: Path(base_dir)}

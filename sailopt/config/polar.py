@@ -12,7 +12,7 @@ from pathlib import Path
 
 from ..errors import StudyInputError
 from ..physics import aero, polar_table
-from .base import _show, sanitised
+from .base import sanitised, shown_value
 
 POLAR_FIELD = "aero.polar_file"
 _MAX_PROBLEM_CHARACTERS = 160
@@ -70,4 +70,4 @@ def load_polar(polar_file: str, base_dir: str | Path | None) -> polar_table.Pola
 def polar_input_error(problem: PolarFileProblem, polar_file: str,
                       field: str = POLAR_FIELD) -> StudyInputError:
     """``problem`` as the one-line study input error of ``field`` (exit code 2)."""
-    return StudyInputError(f"{field}: {problem} (got {_show(polar_file)})")
+    return StudyInputError(f"{field}: {problem} (got {shown_value(polar_file)})")

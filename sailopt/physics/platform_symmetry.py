@@ -87,8 +87,21 @@ def symmetry_group(geom: PlatformGeometry, tol: float = 1e-9
     return group
 
 
-def _key(vectors: Sequence[np.ndarray]) -> tuple[float, ...]:
-    # 1e-9 rounding: the cases are built from a few sampled angles, far apart at this scale
+def case_key(vectors: Sequence[np.ndarray]) -> tuple[float, ...]:
+    """A load case as a hashable key: its vectors' components rounded to 1e-9.
+
+    The cases are built from a few sampled angles, far apart at this scale.
+
+    Parameters
+    ----------
+    vectors : sequence of numpy.ndarray
+        The case's vectors (their own units: rad, -).
+
+    Returns
+    -------
+    tuple of float
+        The rounded components, in order (-0.0 made 0.0).
+    """
     return tuple(round(float(c), 9) + 0.0 for v in vectors for c in np.asarray(v).ravel())
 
 
@@ -120,10 +133,10 @@ def distinct_legs(group: list[tuple[np.ndarray, tuple[int, ...]]],
         vectors = [np.asarray(v, dtype=float) for v in case]
         legs = []
         for i in range(6):
-            images = {(_key([S @ v for v in vectors]), perm[i]) for S, perm in group}
+            images = {(case_key([S @ v for v in vectors]), perm[i]) for S, perm in group}
             if images.isdisjoint(kept):
                 legs.append(i)
-                kept.add((_key(vectors), i))
+                kept.add((case_key(vectors), i))
         out.append(legs)
     return out
 

@@ -120,11 +120,11 @@ def test_distinct_legs_cover_every_row_once():
         kept_rows = [(c, i) for c, legs in zip(cases, kept, strict=True) for i in legs]
 
         def images(case, leg):
-            return {(symmetry._key([S @ v for v in case]), p[leg]) for S, p in group}
+            return {(symmetry.case_key([S @ v for v in case]), p[leg]) for S, p in group}
 
         for case in cases:
             for leg in range(6):
-                hits = [r for r in kept_rows if (symmetry._key(r[0]), r[1]) in images(case, leg)]
+                hits = [r for r in kept_rows if (symmetry.case_key(r[0]), r[1]) in images(case, leg)]
                 assert len(hits) == 1
     # the tilt leg-rate bound depends on no direction: one leg stands for all six
     assert symmetry.distinct_legs(group, [()]) == [[0]]

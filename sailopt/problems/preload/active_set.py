@@ -18,9 +18,9 @@ from .formulation import (
     PreloadQPConfig,
     PreloadQPData,
     PreloadQPResult,
-    _messages,
-    _result,
-    _singular_result,
+    qp_result,
+    singular_result,
+    status_message,
 )
 
 
@@ -242,7 +242,7 @@ class PreloadQPFast:
             Preloads (m), forces (N), status and multipliers.
         """
         if data.status == SINGULAR:
-            return _singular_result(data, "fast-active-set")
+            return singular_result(data, "fast-active-set")
         h, a = data.hessian_diag, data.linear
         m = data.A.shape[0]
         sol = self._run(h, a, data.A, data.b, data, self._warm_eq)
@@ -259,11 +259,11 @@ class PreloadQPFast:
             self._warm_lv = sol.sgn
         x, u, sgn, done = sol.x, sol.u, sol.sgn, sol.finished
         active = tuple((i, "lower" if sgn[i] > 0 else "upper") for i in range(6) if sgn[i])
-        message = _messages(data, status)
+        message = status_message(data, status)
         if not done:
             message = "; ".join(filter(None, [message, "iteration limit reached: check kkt"]))
-        return _result(data, x, status, y, np.where(sgn > 0, u, 0.0), np.where(sgn < 0, u, 0.0),
-                       iters, "fast-active-set", active, message)
+        return qp_result(data, x, status, y, np.where(sgn > 0, u, 0.0),
+                         np.where(sgn < 0, u, 0.0), iters, "fast-active-set", active, message)
 
     def _run(self, G, a, E, e, data, warm) -> ActiveSetSolution:
         out = self._gi.solve(G, a, E, e, data.lower, data.upper, warm)

@@ -14,9 +14,9 @@ from .formulation import (
     PreloadQPConfig,
     PreloadQPData,
     PreloadQPResult,
-    _messages,
-    _result,
-    _singular_result,
+    qp_result,
+    singular_result,
+    status_message,
 )
 
 # Tolerances near double precision; a small static regularisation and more iterative
@@ -83,7 +83,7 @@ class PreloadQPCvxpy:
             Preloads (m), forces (N), status and multipliers.
         """
         if data.status == SINGULAR:
-            return _singular_result(data, "cvxpy-clarabel")
+            return singular_result(data, "cvxpy-clarabel")
         self._check_compatible(data.config)
         cp = self._cp
         self._A.value, self._b.value = data.A, data.b
@@ -114,8 +114,8 @@ class PreloadQPCvxpy:
             [(i, "lower") for i in range(6) if x[i] - data.lower[i] <= ACTIVE_TOL]
             + [(i, "upper") for i in range(6) if data.upper[i] - x[i] <= ACTIVE_TOL]))
         iters = int(problem.solver_stats.num_iters or 0)
-        return _result(data, x, status, y, nu_lo, nu_hi, iters, "cvxpy-clarabel", active,
-                       _messages(data, status))
+        return qp_result(data, x, status, y, nu_lo, nu_hi, iters, "cvxpy-clarabel", active,
+                         status_message(data, status))
 
     def _check_compatible(self, other: PreloadQPConfig) -> None:
         """The compiled objective bakes in k, w, ε, μ and the number of rows."""

@@ -535,7 +535,35 @@ def kkt_residual(data: PreloadQPData, result: PreloadQPResult) -> KKTResidual:
                 data.A @ x - data.b)
 
 
-def _result(data, x, status, y, nu_lo, nu_hi, iterations, solver, active, message=""):
+def qp_result(data, x, status, y, nu_lo, nu_hi, iterations, solver, active, message=""):
+    """The :class:`PreloadQPResult` of a solver's scaled answer.
+
+    Parameters
+    ----------
+    data : PreloadQPData
+        The QP.
+    x : numpy.ndarray
+        The scaled preloads l / length_scale_m (6, -).
+    status : str
+        The solver's status (``OPTIMAL``, ``INFEASIBLE``, ...).
+    y : numpy.ndarray
+        Multipliers of the rows (scaled).
+    nu_lo, nu_hi : numpy.ndarray
+        Multipliers of the lower and upper preload bounds (6, scaled).
+    iterations : int
+        The solver's iterations.
+    solver : str
+        The solver's name.
+    active : sequence of int
+        The active rows.
+    message : str, optional
+        What the result says beside its status.
+
+    Returns
+    -------
+    PreloadQPResult
+        Preloads in m, forces in N, the rows' residuals in their own units.
+    """
     l = x * data.length_scale_m
     return PreloadQPResult(l, data.f0_N - data.config.stiffness_N_m * l, active, status,
                            status == OPTIMAL and not data.rating_relaxed_legs,
@@ -543,13 +571,41 @@ def _result(data, x, status, y, nu_lo, nu_hi, iterations, solver, active, messag
                            solver, message, data)
 
 
-def _singular_result(data: PreloadQPData, solver: str) -> PreloadQPResult:
+def singular_result(data: PreloadQPData, solver: str) -> PreloadQPResult:
+    """The result of a QP whose rows are singular: the previous preloads kept, status SINGULAR.
+
+    Parameters
+    ----------
+    data : PreloadQPData
+        The QP.
+    solver : str
+        The solver's name.
+
+    Returns
+    -------
+    PreloadQPResult
+        The previous preloads (m) and their forces (N).
+    """
     m = data.A.shape[0]
-    return _result(data, data.x_prev.copy(), SINGULAR, np.zeros(m), np.zeros(6), np.zeros(6), 0,
-                   solver, (), data.message)
+    return qp_result(data, data.x_prev.copy(), SINGULAR, np.zeros(m), np.zeros(6), np.zeros(6),
+                     0, solver, (), data.message)
 
 
-def _messages(data, status):
+def status_message(data, status):
+    """What a result says beside its status: the least-violation answer, relaxed force ratings.
+
+    Parameters
+    ----------
+    data : PreloadQPData
+        The QP.
+    status : str
+        The solver's status.
+
+    Returns
+    -------
+    str
+        The messages joined by "; " (empty when there is nothing to say).
+    """
     text = [] if status == OPTIMAL else ["no preload in the box meets the prescribed rows: "
                                          "least-violation answer (normalised μ penalty)"]
     if data.rating_relaxed_legs:
