@@ -5,7 +5,7 @@ Seed 000 §3.3 (eq. 18) and the project's manipulator reference: the Jacobian J 
 stiffness, the condition numbers, the octahedral platform's singular yaw, the tilt poses and the
 workspace sampler. The frames, nodes, poses and legs are those of
 :mod:`sailopt.physics.platform_geometry` (geometry and inverse kinematics), whose most used names
-are imported here too so that callers can read them as ``platform.<name>``.
+are imported here too, so that callers can read them as ``platform.<name>``.
 
 Every function works on floats/numpy and on CasADi SX/MX except the SVD-based conditioning
 measures, the workspace sampler and the singular-pose check, which are numpy-only by nature.
@@ -29,16 +29,16 @@ from sailopt.physics.inputs import (
     positive_number,
     require_numeric,
 )
-from sailopt.physics.platform_geometry import (  # noqa: F401 (read by callers as platform.<name>)
-    DEFAULT_HOME_YAW_RAD,
+from sailopt.physics.platform_geometry import (  # noqa: F401 (three re-exported names)
+    DEFAULT_HOME_YAW_RAD,  # re-exported: physics/tilt reads it here
     DEFAULT_LEGS,
     PlatformGeometry,
     SingularPoseError,
     leg_geometry,
     leg_lengths_m,
-    node_offsets_and_leg_vectors,
+    node_offsets_and_leg_vectors,  # re-exported: physics/tilt reads it here
     unit_vectors_and_lengths,
-    upper_nodes_world,
+    upper_nodes_world,  # re-exported: reports/sizing_plots reads it here
 )
 from sailopt.physics.rotations import skew, tilt_rotation, wrap_angle_rad
 

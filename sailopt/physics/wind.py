@@ -3,8 +3,7 @@
 Everything a design NLP touches (density, shear, distributions, method of bins) evaluates on
 floats / numpy arrays and on CasADi symbols via :mod:`sailopt.backend`.  Table look-ups and the
 Weibull scale from a mean (Γ function) are numeric only.  The IEC 61400 classes, extreme winds,
-turbulence and gusts are in :mod:`sailopt.physics.iec_wind` (the names callers read as
-``wind.<name>`` are imported here too).
+turbulence and gusts are in :mod:`sailopt.physics.iec_wind`.
 
 Sources: IEC 61400-1 ed.3 §6.3 and its informative Kaimal annex, IEC 61400-2 (small-turbine
 classes), IEC 61400-12-1 (method of bins, AEP, air density), as quoted in the project's physics.md
@@ -28,18 +27,6 @@ from sailopt.backend import (
     power,
     to_numpy,
     vertcat,
-)
-from sailopt.physics.iec_wind import (  # noqa: F401 (read by callers as wind.<name>)
-    extreme_operating_gust,
-    extreme_wind_ve1_m_s,
-    extreme_wind_ve50_m_s,
-    iec61400_2_class,
-    kaimal_length_scale_m,
-    kaimal_time_series,
-    normal_turbulence_sigma1_iec61400_1,
-    pulsating_wind,
-    turbulence_category_iref,
-    turbulence_scale_m,
 )
 from sailopt.physics.inputs import (
     check_entries,

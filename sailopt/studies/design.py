@@ -14,8 +14,8 @@ from typing import NamedTuple
 
 from ..config.loader import parse_study_dict
 from ..config.studies import DesignStudy
+from ..physics import iec_wind, wind
 from ..physics import platform as pf
-from ..physics import wind
 from ..physics.station import DESIGN_UNITS, Design, ModelConstants
 from ..problems import design as dn
 from ..problems.audit import audit_power, audit_summary, format_audit
@@ -79,8 +79,8 @@ def problem_inputs(study: DesignStudy) -> DesignInputs:
         dist = (site.wind.mean_m_s, 0.0)
     else:
         dist = (site.wind.scale_m_s, site.wind.shape)
-    cls = wind.iec61400_2_class(site.iec_class)
-    v_e50 = float(wind.extreme_wind_ve50_m_s(cls, 1.0, 1.0))  # at hub height; sheared in the NLP
+    cls = iec_wind.iec61400_2_class(site.iec_class)
+    v_e50 = float(iec_wind.extreme_wind_ve50_m_s(cls, 1.0, 1.0))  # at hub height; sheared in the NLP
     nlp_site = dn.Site(build.air_density_kg_m3(site), *dist, v_e50,
                        study.limits.load_safety_factor, study.limits.windage_rate_max_per_s)
     lim = study.limits

@@ -19,6 +19,7 @@ from ..config.simulate import DesignStationConfig
 from ..config.studies import SimulateStudy
 from ..errors import StudyInputError
 from ..physics import body as bodymod
+from ..physics import iec_wind
 from ..physics import sail as sailmod
 from ..physics import wind as windmod
 from ..physics.dynamics import StationModel
@@ -267,20 +268,20 @@ def wind_record(study: SimulateStudy, n_steps: int, hub_height_m: float,
     if w.kind == "steady":
         return np.full(t.shape, w.mean_m_s)
     if w.kind == "pulsating":
-        return np.asarray(windmod.pulsating_wind(t, w.mean_m_s, w.amplitude_m_s, w.period_s))
-    sigma = float(windmod.normal_turbulence_sigma1_iec61400_1(
-        w.mean_m_s, windmod.turbulence_category_iref(w.turbulence_category)))
+        return np.asarray(iec_wind.pulsating_wind(t, w.mean_m_s, w.amplitude_m_s, w.period_s))
+    sigma = float(iec_wind.normal_turbulence_sigma1_iec61400_1(
+        w.mean_m_s, iec_wind.turbulence_category_iref(w.turbulence_category)))
     if w.kind == "turbulent":
-        length = float(windmod.kaimal_length_scale_m(hub_height_m, "u"))
-        _, u = windmod.kaimal_time_series(t[-1] + dt, dt, w.mean_m_s, sigma, length, w.seed)
+        length = float(iec_wind.kaimal_length_scale_m(hub_height_m, "u"))
+        _, u = iec_wind.kaimal_time_series(t[-1] + dt, dt, w.mean_m_s, sigma, length, w.seed)
         return np.maximum(np.asarray(u)[: t.size], 0.0)
-    cls = windmod.iec61400_2_class(study.site.iec_class)
-    ve1 = float(windmod.extreme_wind_ve1_m_s(cls, hub_height_m, hub_height_m))
+    cls = iec_wind.iec61400_2_class(study.site.iec_class)
+    ve1 = float(iec_wind.extreme_wind_ve1_m_s(cls, hub_height_m, hub_height_m))
     tau = np.clip(t - w.gust_start_s, 0.0, None)
-    return np.asarray(windmod.extreme_operating_gust(
+    return np.asarray(iec_wind.extreme_operating_gust(
         tau, w.mean_m_s, sigma, ve1,
         study.sail.outer_diameter_m if rotor_diameter_m is None else rotor_diameter_m,
-        float(windmod.turbulence_scale_m(hub_height_m))), dtype=float)
+        float(iec_wind.turbulence_scale_m(hub_height_m))), dtype=float)
 
 
 def run_simulate(study: SimulateStudy, base_dir: Path | None = None, quiet: bool = False, **_):
