@@ -169,8 +169,9 @@ class PeriodicModelConfig(Strict):
     tilt_rate_max_rad_s: Positive = 20.0
     node_margin: Annotated[float, Field(ge=0, le=0.2, allow_inf_nan=False)] = 0.01
     floquet_radius_max: Annotated[float, Field(gt=0, lt=1, allow_inf_nan=False)] = 0.97
-    """Bound on the Floquet multipliers of every orbit in the NLP (its collocated variational
-    equation); below the certificate's 1 − 1e-3 by a margin for the discretisation error."""
+    """Bound on the nontrivial Floquet multiplier of every orbit of the controlled station in
+    the NLP (Liouville's formula on the collocated orbit: the other multiplier is 1); below the
+    certificate's 1 − 1e-3 by a margin for the discretisation error."""
 
     @model_validator(mode="before")
     @classmethod

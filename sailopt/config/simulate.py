@@ -161,12 +161,10 @@ class StationScheduleConfig(Strict):
     increasing), the windage law's upper value u_j (-) and the tilt-centring preload s_j (m) of
     each bin, spread over the legs as l_c,i = s_j g_i(α)/|g| (the tilt leg rates about the rest
     tilt mode's pivot in the wind plane of α: per leg, as in the design); both are interpolated
-    linearly in the wind speed and held beyond the bins. A periodic design's orbit per bin:
-    ``cycle_period_s`` (s) and ``cycle_windage`` (-, the windage per collocation interval over
-    the cycle) are carried as the design has them; the design's phase-locked law
-    (:func:`sailopt.physics.tilt.phase_locked_windage`, locked at ``swing_frequency_rad_s``,
-    guarded at ``guard_amplitude_rad``) with u_j (each cycle's largest windage) stands for that
-    windage in the simulation."""
+    linearly in the wind speed and held beyond the bins. The windage follows the design's
+    phase-locked law (:func:`sailopt.physics.tilt.phase_locked_windage`, locked at
+    ``swing_frequency_rad_s``, guarded at ``guard_amplitude_rad``, ceiling u_j), the law both
+    design models (quasi-static cycle and periodic orbit) are solved with."""
 
     wind_speeds_m_s: BinList
     windage_max: Annotated[list[Annotated[float, Field(gt=0, le=1 + 1e-6, allow_inf_nan=False)]],
@@ -178,10 +176,6 @@ class StationScheduleConfig(Strict):
     """ω (rad/s) at which the design's phase-locked windage law estimates the swing's phase."""
     guard_amplitude_rad: Positive
     """A_g (rad): the law's tilt guard vents the sail above this estimated amplitude."""
-    cycle_period_s: Annotated[list[Positive], Field(max_length=200)] = []
-    cycle_windage: Annotated[list[Annotated[list[Annotated[float, Field(
-        ge=0, le=1 + 1e-6, allow_inf_nan=False)]], Field(max_length=1000)]],
-        Field(max_length=200)] = []
 
     @model_validator(mode="after")
     def _per_bin(self):
@@ -193,9 +187,6 @@ class StationScheduleConfig(Strict):
         for name in ("windage_max", "preload_m"):
             if len(getattr(self, name)) != len(v):
                 raise ValueError(f"{name} needs one value per wind bin ({len(v)})")
-        for name in ("cycle_period_s", "cycle_windage"):
-            if getattr(self, name) and len(getattr(self, name)) != len(v):
-                raise ValueError(f"{name} needs one entry per wind bin ({len(v)}) or none")
         return self
 
 

@@ -390,6 +390,29 @@ def phase_locked_windage(tilt_rad, rate_rad_s, omega_rad_s, windage_max, guard_a
     return k.vented_windage + (windage_max - k.vented_windage) * guard * 0.5 * (1.0 + cos_phase)
 
 
+def rest_frequency_rad_s(q):
+    """ω₀ = √(K_φ/I_P) (rad/s) of the tilt mode at rest from the parameter vector ``q``
+    (:data:`TILT_PARAMETERS`): the frequency at which the design's windage law estimates the
+    swing's phase, in the design models and in the 3-D runs alike."""
+    return bk.sqrt(q[1] / q[0])
+
+
+def closed_loop_windage(x, windage_max, guard_amplitude_rad, q, k: ModelConstants):
+    """The windage (-) that :func:`phase_locked_windage` commands at the state x = [φ, φ̇]
+    (rad, rad/s), its phase estimated at :func:`rest_frequency_rad_s`."""
+    return phase_locked_windage(x[0], x[1], rest_frequency_rad_s(q), windage_max,
+                                guard_amplitude_rad, k)
+
+
+def closed_loop_tilt_rhs(x, windage_max, guard_amplitude_rad, q, k: ModelConstants):
+    """[φ̇, φ̈] (rad/s, rad/s²) of the tilt model under the design's windage law
+    (:func:`closed_loop_windage`, ceiling u_j ``windage_max``, tilt guard A_g
+    ``guard_amplitude_rad`` in rad): the windage is a function of the state, so an orbit of
+    this system is an orbit of the controlled station and its Floquet multipliers are the
+    closed loop's."""
+    return tilt_rhs(x, closed_loop_windage(x, windage_max, guard_amplitude_rad, q, k), q, k)
+
+
 @dataclass(frozen=True)
 class HarmonicCycle:
     """One bin's cycle φ = β sin τ under :func:`phase_locked_windage`: the wind's work per

@@ -319,7 +319,7 @@ def design_outcome(study: DesignStudy, spec: dn.DesignSpec, shown: dn.DesignSolu
         orbit_list = do.orbits(shown, spec)
         design["schedule"] = [{"wind_speed_m_s": o["wind_speed_m_s"], "period_s": o["period_s"],
                                "preload_m": o["preload_m"], "windage_min": min(o["windage"]),
-                               "windage_max": max(o["windage"])} for o in orbit_list]
+                               "windage_max": o["windage_max"]} for o in orbit_list]
     else:
         design["schedule"] = [{"wind_speed_m_s": v, "amplitude_deg": math.degrees(beta),
                                "windage": u, "preload_m": s}

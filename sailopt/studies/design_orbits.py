@@ -8,28 +8,38 @@ import re
 
 import numpy as np
 
+from ..physics.tilt import closed_loop_windage
 from ..problems import design as dn
 from ..problems.design.periodic import node_times_s
+from ..problems.design.quasi_static import guard_amplitude_rad
 
 _NODE = re.compile(r"(, (?:node|interval) \d+| \[\d+\])")
 
 
 def orbits(sol: dn.DesignSolution, spec: dn.DesignSpec) -> list[dict]:
-    """Per bin: period (s), preload (m), neutral tilt (rad), node times (s) and states (tilt rad,
-    rate rad/s), windage per interval (-), the spectral radius of the NLP's collocated monodromy
-    (-), cycle-mean electrical power (W) as the NLP found them
-    (enough for ``sailopt check`` to re-simulate each orbit)."""
+    """Per bin: period (s), preload (m), the windage law's ceiling (-), neutral tilt (rad), node
+    times (s) and states (tilt rad, rate rad/s), the windage the law commands at each node (-),
+    the NLP's collocated nontrivial Floquet multiplier (-), cycle-mean electrical power (W) as
+    the NLP found them (enough for ``sailopt check`` to re-simulate each orbit)."""
     N, K = spec.n_intervals, spec.degree
+    k = spec.constants
+    guard = guard_amplitude_rad(spec.tilt_limit_rad, k)
     out = []
     layout = spec.layout()
     for j in range(spec.n_bins):
-        T, s, Z, U, _ = dn.bin_parts(layout.bin_block(sol.x, j), N, K)
+        T, s, u, Z = dn.bin_parts(layout.bin_block(sol.x, j), N, K)
+        terms = dn.tilt_terms_of(sol.outputs)
+        q = terms.parameters(float(sol.outputs["wind_at_sail_m_s"][j]),
+                             float(sol.outputs["neutral_tilt_rad"][j]), 1.0,
+                             k.generator_efficiency)
+        commanded = [float(closed_loop_windage(Z[:, i], u, guard, q, k))
+                     for i in range(Z.shape[1])]
         out.append({"wind_speed_m_s": float(spec.bin_speeds_m_s[j]), "period_s": T,
-                    "preload_m": s,
+                    "preload_m": s, "windage_max": u, "n_intervals": N,
                     "neutral_tilt_rad": float(sol.outputs["neutral_tilt_rad"][j]),
                     "node_time_s": node_times_s(T, N, K).tolist(),
                     "tilt_rad": Z[0].tolist(), "tilt_rate_rad_s": Z[1].tolist(),
-                    "windage": U[0].tolist(),
+                    "windage": commanded,
                     "floquet_radius_nlp": float(sol.outputs["floquet_radius"][j]),
                     "mean_power_W": float(sol.outputs["power_W"][j])})
     return out

@@ -1,7 +1,6 @@
 """A design result's solution rebuilt from what result.json stores of the design (for
 ``sailopt check``): the design values, the per-bin schedule (quasi-static) or the orbits (periodic:
-period, preload, node states, windage per interval; the variational matrix Ψ recomputed along each
-orbit), evaluated with the study's current NLP model. Every figure of the result is then rebuilt
+period, preload, the windage law's ceiling, node states), evaluated with the study's current NLP model. Every figure of the result is then rebuilt
 from this solution by the very code ``sailopt run`` uses (:func:`.design.design_outcome`).
 
 What is not a function of the design is a solver record: IPOPT's status and stages, the
@@ -20,7 +19,6 @@ import numpy as np
 from ..config.studies import DesignStudy
 from ..physics.station import Design
 from ..problems import design as dn
-from ..problems.design.layout import identity_nodes
 from ..problems.design.strategy import SAME_OPTIMUM_REL
 from .design import model_constants, problem_inputs
 
@@ -74,16 +72,15 @@ def rebuilt_x(study: DesignStudy, result: dict):
         N, K = spec.n_intervals, spec.degree
         n_nodes = N * (K + 1)
         for j, o in enumerate(orbits):
-            tilt, rate, u = (np.array([_f(v, f"orbits[{j}].{k}") for v in o[k]])
-                             for k in ("tilt_rad", "tilt_rate_rad_s", "windage"))
-            if len(tilt) != n_nodes or len(rate) != n_nodes or len(u) != N:
-                raise RebuildError(f"orbits[{j}]: {n_nodes} nodes and {N} intervals expected")
+            tilt, rate = (np.array([_f(v, f"orbits[{j}].{k}") for v in o[k]])
+                          for k in ("tilt_rad", "tilt_rate_rad_s"))
+            if len(tilt) != n_nodes or len(rate) != n_nodes:
+                raise RebuildError(f"orbits[{j}]: {n_nodes} nodes expected")
             block = np.concatenate([[_f(o["period_s"], f"orbits[{j}].period_s"),
-                                     _f(o["preload_m"], f"orbits[{j}].preload_m")],
-                                    np.column_stack([tilt, rate]).ravel(), u,
-                                    identity_nodes(n_nodes)])
+                                     _f(o["preload_m"], f"orbits[{j}].preload_m"),
+                                     _f(o["windage_max"], f"orbits[{j}].windage_max")],
+                                    np.column_stack([tilt, rate]).ravel()])
             x = layout.with_bin_block(x, j, block)
-        x = dn.fill_monodromy(nlp, x, inputs.site)
     else:
         schedule = design["schedule"]
         if not isinstance(schedule, list) or len(schedule) != len(speeds):

@@ -199,7 +199,9 @@ def kkt_certificate(spec, inputs, x, stored: list[dict] | None, limits: dict | N
     floor = SENSITIVITY_FLOOR * (biggest or abs(nlp.objective_scale))
     cut = min((abs(v) for v in recorded.values()), default=0.0) if len(stored) >= 40 else 0.0
     families = sorted({n for n in names if n is not None})
-    unknown = sorted(set(recorded) - set(families))
+    # a recorded family below the floor is zero within the tolerance (an interior-point
+    # multiplier μ/slack of a row near its bound): it needs no active row to carry it
+    unknown = sorted(n for n in set(recorded) - set(families) if abs(recorded[n]) > floor)
     checks += [Check(f"{tag}sensitivity of {n}: recorded {recorded[n]:.6g}, but the row is "
                      "not active at the stored design (its dual is 0)", 0.0, None, "-", False)
                for n in unknown[:12]]

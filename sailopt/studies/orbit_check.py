@@ -8,12 +8,14 @@ tilt leg rates g about that pivot from :mod:`sailopt.physics.platform`'s numeric
 home (on the NLP's wind directions for the averaged coefficients, |g_i| exactly in the friction;
 the largest |g_i| over every direction exactly, |(g_i(0), g_i(π/2))|). Each orbit is
 re-simulated from its recorded x(0) over its recorded period with SciPy's adaptive DOP853 (rtol
-1e-10), interval by interval with the recorded windage, the electrical energy integrated as a
-third state. Checked: the orbit closes, tilt within β and β_M, spring deflection and leg force
+1e-10) under the design's windage law (:func:`sailopt.physics.tilt.closed_loop_tilt_rhs`, the
+bin's recorded ceiling), the electrical energy integrated as a third state. Checked: the orbit
+closes, tilt within β and β_M, apparent incidence below β_M, spring deflection and leg force
 within their limits on 32 samples per interval, cycle power equal to the NLP's within
 :data:`POWER_REL_TOL`, and the Floquet multipliers of the monodromy matrix (central differences
-of the flow map) inside the unit circle: the windage schedule is a function of time, so the
-cycle is a forced one and every multiplier must be.
+of the flow map): the windage law makes the system autonomous, so one multiplier is 1 (checked
+within :data:`TRIVIAL_MULTIPLIER_TOL`, the orbit's direction) and the other, det M, must lie
+inside the unit circle.
 """
 
 from __future__ import annotations
@@ -26,6 +28,8 @@ from scipy.integrate import solve_ivp
 from ..physics import tilt as tm
 from ..physics.limits import drag_device_power_coefficient_max
 from ..physics.station import Design, TiltTerms
+from ..problems.design.periodic import neutral_tilt_rad
+from ..problems.design.quasi_static import guard_amplitude_rad
 from .design_full_model import rest_tilt_mode
 
 CLOSURE_TOL = 1e-3
@@ -39,6 +43,8 @@ FLOQUET_AGREEMENT = 0.02
 NLP bounds its own ρ by ``periodic.floquet_radius_max`` (0.97 by default), this margin below
 the certificate's limit."""
 SAMPLES_PER_INTERVAL = 32
+TRIVIAL_MULTIPLIER_TOL = 1e-3
+"""|μ₁ − 1| allowed for the multiplier along the orbit of the autonomous closed loop."""
 
 
 def tilt_terms(design: Design, n_alpha: int) -> TiltTerms:
@@ -49,18 +55,19 @@ def tilt_terms(design: Design, n_alpha: int) -> TiltTerms:
                              friction_smoothing_m_rad=0.0)
 
 
-def _flow(q, windage, t_knots, x0, k, dense=False):
-    """Integrate x = [φ, φ̇, E] over the knots with the windage held per interval."""
+def _flow(q, law, t_knots, x0, k, dense=False):
+    """Integrate x = [φ, φ̇, E] over the knots under the windage law ``law`` (ceiling, guard
+    amplitude in rad), sampled per interval."""
     x = np.concatenate([np.asarray(x0, dtype=float), [0.0]])
     samples = [x.copy()]
 
-    def rhs(_t, y, u):
-        dx = tm.tilt_rhs(y[:2], u, q, k)
+    def rhs(_t, y):
+        dx = tm.closed_loop_tilt_rhs(y[:2], law[0], law[1], q, k)
         return [dx[0], dx[1], float(tm.electrical_power_W(y, q))]
 
-    for i, u in enumerate(windage):
+    for i in range(len(t_knots) - 1):
         sol = solve_ivp(rhs, (t_knots[i], t_knots[i + 1]), x, method="DOP853", rtol=1e-10,
-                        atol=1e-12, args=(float(u),), dense_output=dense)
+                        atol=1e-12, dense_output=dense)
         if not sol.success:
             raise RuntimeError(f"re-simulation failed on interval {i}: {sol.message}")
         if dense:
@@ -78,17 +85,19 @@ def check_orbit(orbit: dict, terms: TiltTerms, design: Design, spring_stroke_m: 
     k = design.constants
     v = orbit["wind_speed_m_s"]
     T = float(orbit["period_s"])
-    windage = np.asarray(orbit["windage"], dtype=float)
-    knots = T * np.arange(windage.size + 1) / windage.size
-    neutral = -float(orbit["preload_m"]) / terms.leg_rate_norm_m_rad
+    n_intervals = int(orbit["n_intervals"])
+    knots = T * np.arange(n_intervals + 1) / n_intervals
+    preload = float(orbit["preload_m"])
+    neutral = float(neutral_tilt_rad(preload, design, terms))
     v_sail = float(tm.wind_at_height_m_s(v, terms.sail_height_m, k))
     q = terms.parameters(v_sail, neutral, rho, k.generator_efficiency)
+    law = (float(orbit["windage_max"]), guard_amplitude_rad(tilt_limit_rad, k))
     x0 = np.array([orbit["tilt_rad"][0], orbit["tilt_rate_rad_s"][0]])
-    end, samples = _flow(q, windage, knots, x0, k, dense=True)
+    end, samples = _flow(q, law, knots, x0, k, dense=True)
     scale = np.asarray(tm.TILT_STATE_SCALE)
     closure = float(np.max(np.abs(end[:2] - x0) / scale))
     power = end[2] / T
-    rel = samples[:, 0] - neutral
+    rel = samples[:, 0] + preload / terms.leg_rate_norm_m_rad
     G = terms.leg_rate_max_m_rad
     deflection = G * float(np.max(np.abs(rel)))
     force = G * float(np.max(np.abs(design.stiffness_N_m * rel
@@ -100,9 +109,11 @@ def check_orbit(orbit: dict, terms: TiltTerms, design: Design, spring_stroke_m: 
         plus, minus = x0.copy(), x0.copy()
         plus[i] += h
         minus[i] -= h
-        M[:, i] = (_flow(q, windage, knots, plus, k)[0][:2]
-                   - _flow(q, windage, knots, minus, k)[0][:2]) / (2 * h)
-    mu = float(np.max(np.abs(np.linalg.eigvals(M))))
+        M[:, i] = (_flow(q, law, knots, plus, k)[0][:2]
+                   - _flow(q, law, knots, minus, k)[0][:2]) / (2 * h)
+    # the autonomous flow's multipliers: 1 along the orbit and det M (Liouville)
+    mu = float(abs(np.linalg.det(M)))
+    trivial = float(np.min(np.abs(np.linalg.eigvals(M) - 1.0)))
     tag = f"orbit {v:g} m/s"
     tilt = float(np.max(np.abs(samples[:, 0])))
     recorded = float(orbit["mean_power_W"])
@@ -124,8 +135,12 @@ def check_orbit(orbit: dict, terms: TiltTerms, design: Design, spring_stroke_m: 
         (f"{tag}: cycle power matches the NLP ({recorded:.4g} W)", power_err,
          POWER_REL_TOL * abs(recorded) + 1e-4, "W",
          power_err <= POWER_REL_TOL * abs(recorded) + 1e-4),
-        (f"{tag}: largest Floquet multiplier |μ| (stable cycle)", mu, FLOQUET_MAX, "-",
-         mu < FLOQUET_MAX),
+        (f"{tag}: apparent incidence below the stall angle", theta, terms.stall_angle_rad,
+         "rad", theta <= terms.stall_angle_rad),
+        (f"{tag}: a Floquet multiplier is 1 (the closed loop is autonomous)", trivial,
+         TRIVIAL_MULTIPLIER_TOL, "-", trivial <= TRIVIAL_MULTIPLIER_TOL),
+        (f"{tag}: nontrivial Floquet multiplier |μ₂| = |det M| (stable cycle)", mu,
+         FLOQUET_MAX, "-", mu < FLOQUET_MAX),
         *([] if orbit.get("floquet_radius_nlp") is None else [
             (f"{tag}: NLP's collocated Floquet radius matches the re-simulated one",
              abs(float(orbit["floquet_radius_nlp"]) - mu), FLOQUET_AGREEMENT, "-",

@@ -132,12 +132,9 @@ def station_from_design(cfg: DesignStationConfig, base_dir: Path | None):
     d, c, study = st.design, st.control, st.study
     digest = hashlib.sha256((path / "result.json").read_bytes()).hexdigest()
     values = d.to_values() | {"n_sails": int(d.n_sails)}
-    cycle = [list(u) for u in st.cycle_windage]
     schedule = {"wind_speeds_m_s": list(c.wind_speeds_m_s), "windage_max": list(c.windage_max),
                 "preload_m": list(c.preload_m), "swing_frequency_rad_s": c.omega_rad_s,
-                "guard_amplitude_rad": c.guard_amplitude_rad,
-                "cycle_period_s": list(st.design_period_s) if cycle else [],
-                "cycle_windage": cycle}
+                "guard_amplitude_rad": c.guard_amplitude_rad}
     which = "chosen design" if cfg.point is None else f"point {cfg.point}"
     data = {"source": f"{cfg.from_design} ({st.source.replace('chosen', which)}; result.json "
                       f"SHA-256 {digest[:16]})"[:400],

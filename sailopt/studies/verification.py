@@ -12,8 +12,8 @@ platform, springs, PTO damping, friction, generator efficiency, vented windage: 
 site's air density and shear, the per-bin windage upper value u_j and preload s_j (spread over
 the legs by the tilt leg rates, :class:`~sailopt.problems.verification.DesignControl`), the
 windage actuator's rate limit (``limits.windage_rate_max_per_s``), the rest tilt mode's period.
-A periodic design's windage over the cycle is not replayed: the in-phase law with its per-bin
-largest windage stands for it (noted in the report).
+Both design models (quasi-static cycle, periodic orbit) are solved under the same phase-locked
+windage law the runs apply, so nothing of the design's control is approximated here.
 """
 
 from __future__ import annotations
@@ -83,8 +83,6 @@ class DesignStation:
     notes: tuple[str, ...] = ()
     study: object = None
     """The design or Pareto study the result was run from (its model constants and site)."""
-    cycle_windage: tuple[tuple[float, ...], ...] = ()
-    """A periodic design's windage per collocation interval over each bin's orbit (-)."""
 
     def station_model(self):
         return self.design.station_model(self.air_density_kg_m3)
@@ -174,7 +172,6 @@ def design_station(result_dir: str | Path, point: int | None = None, *,
     constants = model_constants(study)
     speeds = tuple(float(v) for v in study.bins.speeds())
     notes: list[str] = []
-    cycle: tuple = ()
     lim = study.limits
     if result["kind"] == "pareto":
         values, n_sails, windage, preload, amplitude, power = _pareto_point(
@@ -191,10 +188,7 @@ def design_station(result_dir: str | Path, point: int | None = None, *,
         if study.power_model == "periodic":
             windage = [float(b["windage_max"]) for b in sched]
             period = [float(b["period_s"]) for b in sched]
-            cycle = tuple(tuple(float(u) for u in o["windage"]) for o in result["orbits"])
             amplitude = [0.5 * float(np.ptp(o["tilt_rad"])) for o in result["orbits"]]
-            notes.append("periodic design: the in-phase law with each bin's largest windage "
-                         "stands for the orbit's windage over the cycle")
         else:
             windage = [float(b["windage"]) for b in sched]
             amplitude = [math.radians(float(b["amplitude_deg"])) for b in sched]
@@ -204,10 +198,8 @@ def design_station(result_dir: str | Path, point: int | None = None, *,
         raise StudyInputError("the result's per-bin tables do not match its bins", str(result_dir))
     terms = design.tilt_terms([0.0])
     t_rest = 2.0 * math.pi / math.sqrt(terms.mode.eigenvalue_rad2_s2)
-    # the law locks to the design's swing: the rest tilt mode's (quasi-static model) or the
-    # orbits' mean frequency (periodic model)
-    omega = (2.0 * math.pi / float(np.mean(period)) if period
-             else math.sqrt(float(terms.mode.eigenvalue_rad2_s2)))
+    # both design models estimate the swing's phase at the rest tilt mode's frequency
+    omega = math.sqrt(float(terms.mode.eigenvalue_rad2_s2))
     control = DesignControl(speeds, tuple(float(w) for w in windage),
                             tuple(float(s) for s in preload), float(terms.pivot_height_m),
                             omega_rad_s=omega,
@@ -230,8 +222,7 @@ def design_station(result_dir: str | Path, point: int | None = None, *,
         design_amplitude_rad=tuple(float(a) for a in amplitude),
         design_period_s=tuple(period) if period else (t_rest,) * len(speeds),
         air_density_kg_m3=build.air_density_kg_m3(study.site), distribution=dist,
-        iec_class=study.site.iec_class, source=source, notes=tuple(notes), study=study,
-        cycle_windage=cycle)
+        iec_class=study.site.iec_class, source=source, notes=tuple(notes), study=study)
 
 
 # --- the runs as points ------------------------------------------------------------------------

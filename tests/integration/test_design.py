@@ -180,9 +180,6 @@ def test_balanced_power_is_below_the_drag_device_bound():
         assert p_balanced <= bound * (1 + 1e-9)
 
 
-@pytest.mark.xfail(strict=True, reason="known: with the harmonic cycle a bin the wind cannot "
-                   "swing (0.5 m/s here) leaves IPOPT at a locally infeasible point instead of "
-                   "β = 0 (its energy row is violated by 0.11 J); open, see the issue-15 note")
 def test_optimal_damping_matches_closed_form():
     """Everything fixed except c, the per-bin amplitude/windage/preload and the auxiliary
     envelopes; bins 0.5 m/s (below cut-in: friction beats the wind, β = 0) and 8 m/s. With
@@ -235,8 +232,10 @@ def test_optimal_damping_matches_closed_form():
     assert net > 0 and net_work(0.999 * beta) < net  # the premises of the derivation
     c_star = net / (sum_g2 * beta**2 * omega * math.pi)
     assert sol.value("damping_N_s_m") == pytest.approx(c_star, rel=1e-6)
-    # 0.5 m/s: no swing (power ∝ β² has no gradient at β = 0, so the barrier leaves β ~ 1e-5)
-    assert sol.value("bin0_amplitude_rad") == pytest.approx(0.0, abs=1e-4)
+    # 0.5 m/s: no swing; the cold start cannot reach the isolated β = 0 (W_wind ∝ β² against
+    # friction's ∝ β), so the retry holds the bin at rest, and says so in its stages
+    assert sol.value("bin0_amplitude_rad") == 0.0
+    assert any("0.5 m/s at rest" in st["stage"] for st in sol.stages)
     assert sol.outputs["power_W"][0] < 1e-4
     assert sol.value("bin1_amplitude_rad") == pytest.approx(beta, rel=1e-6)
     assert sol.value("bin1_windage") == pytest.approx(1.0, rel=1e-6)

@@ -17,6 +17,7 @@ from sailopt.physics import tilt as dm
 from sailopt.physics.station import Design
 from sailopt.problems.collocation.periodic import collocation_residuals
 from sailopt.problems.design import periodic as dp
+from sailopt.problems.design.quasi_static import guard_amplitude_rad
 from sailopt.studies import orbit_check
 
 K = dm.ModelConstants()
@@ -124,18 +125,17 @@ def test_orbit_energy_balance(periodic_result):
     o = r["orbits"][1]
     v_sail = float(dm.wind_at_height_m_s(o["wind_speed_m_s"], terms.sail_height_m, K))
     q = terms.parameters(v_sail, o["neutral_tilt_rad"], 1.225, K.generator_efficiency)
-    T, U = o["period_s"], o["windage"]
+    T = o["period_s"]
+    guard = guard_amplitude_rad(math.radians(10.0), K)
     x = [o["tilt_rad"][0], o["tilt_rate_rad_s"][0], 0.0, 0.0]
 
-    def rhs(_t, y, u):
+    def rhs(_t, y):
+        u = dm.closed_loop_windage(y[:2], o["windage_max"], guard, q, K)
         dx = dm.tilt_rhs(y[:2], u, q, K)
         aero = dm.aero_moment_Nm(y[0], y[1], u, q, K) * y[1]
         loss = q[2] * y[1] ** 2 + q[3] * y[1] * math.tanh(y[1] / dm.FRICTION_RATE_RAD_S)
         return [dx[0], dx[1], aero, loss]
-    for i, u in enumerate(U):
-        s = solve_ivp(rhs, (T * i / len(U), T * (i + 1) / len(U)), x, method="DOP853",
-                      rtol=1e-11, atol=1e-13, args=(u,))
-        x = s.y[:, -1]
+    x = solve_ivp(rhs, (0.0, T), x, method="DOP853", rtol=1e-11, atol=1e-13).y[:, -1]
     assert x[2] > 0
     stored_change = (0.5 * q[0] * (x[1] ** 2 - o["tilt_rate_rad_s"][0] ** 2)
                      + 0.5 * q[1] * ((x[0] - q[10]) ** 2 - (o["tilt_rad"][0] - q[10]) ** 2))
@@ -297,45 +297,35 @@ def test_rest_stability_of_the_6dof_model():
     assert soft["growth_rate_per_s"] == pytest.approx(math.sqrt(-lam[0]), rel=1e-12)
 
 
-@pytest.mark.parametrize("radius", [0.5, 0.97])
-def test_jury_rows_are_the_spectral_radius_test(radius):
-    """Jury's criterion for a real 2×2: both eigenvalues in the disc of radius ρ ⇔ det ≤ ρ² and
-    |tr| ≤ ρ + det/ρ; the rows hold exactly when the spectral radius (numpy) is ≤ ρ, for real
-    pairs, complex pairs and shears."""
-    rng = np.random.default_rng(7)
-    for _ in range(400):
-        M = rng.normal(scale=0.8, size=(2, 2))
-        rho = float(np.max(np.abs(np.linalg.eigvals(M))))
-        if abs(rho - radius) < 1e-6:
-            continue
-        rows = np.asarray(dp.jury_rows(ca.DM(M.ravel(order="F")), radius)).ravel()
-        assert bool(np.all(rows <= 0.0)) == (rho <= radius), (M, rho)
+def test_liouville_multiplier_of_the_collocated_orbit():
+    """For an autonomous planar system one Floquet multiplier of a periodic orbit is 1 and the
+    other is det Φ(T) = exp(∮ div f dt) (Liouville). On the damped linear oscillator
+    φ̈ = −ω²φ − 2ζωφ̇ (div f = −2ζω), scipy's expm gives det Φ(T) = exp(−2ζωT), and
+    log_multiplier of the quadrature's mean divergence gives its log."""
+    from scipy.linalg import expm
+
+    for omega, zeta, T in ((1.0, 0.05, 6.0), (2.5, 0.3, 1.7), (0.7, 0.0, 9.0)):
+        M = expm(np.array([[0.0, 1.0], [-omega**2, -2 * zeta * omega]]) * T)
+        assert float(dp.log_multiplier(T, -2 * zeta * omega)) == pytest.approx(
+            math.log(np.linalg.det(M)), abs=1e-10)
 
 
-def test_monodromy_nodes_satisfy_the_collocated_variational_rows():
-    """monodromy_nodes solves the variational equation's collocation exactly (it is linear in Ψ
-    once the orbit is given): its Ψ nodes make the NLP's own variational collocation and
-    continuity rows vanish (1e-10), and its Ψ(T) is the end of the last interval. (The NLP's
-    Ψ(T) against a DOP853 re-simulation is a certificate check on every shipped orbit.)"""
+def test_orbit_divergence_is_the_closed_loop_rate_derivative():
+    """orbit_functions' second "power" entry is div f = ∂φ̈/∂φ̇ of the closed-loop rhs (the
+    windage law's feedback included): against central differences of closed_loop_tilt_rhs at
+    random states, 1e-6 relative."""
     k = dm.ModelConstants()
     q = [5e4, 6e4, 3e3, 20.0, 12.0, 60.0, 3.0, 0.17, 1.225, 8.0, -0.02, 0.9]
-    N, K = 16, 3
-    T = 2 * math.pi * math.sqrt(q[0] / q[1])
-    t = dp.node_times_s(T, N, K)
-    Z = np.vstack([0.05 * np.cos(2 * math.pi * t / T), -0.05 * 2 * math.pi / T
-                   * np.sin(2 * math.pi * t / T)])
-    U = np.full((1, N), 0.5)
-    psi, psi_T = dp.monodromy_nodes(Z, U, T, q, N, K, k)
-    fn = dp.variational_functions(k)
-    tau = np.asarray(ca.collocation_points(K, "radau"))
-    colloc, cont, _ = collocation_residuals(fn, T, ca.DM(np.vstack([Z, psi])), ca.DM(U),
-                                            ca.DM(q), ca.DM(0, 1), tau,
-                                            (*dm.TILT_STATE_SCALE, 1, 1, 1, 1))
-    assert np.max(np.abs(np.asarray(colloc)[2:])) < 1e-10
-    assert np.max(np.abs(np.asarray(cont)[2:, :N - 1])) < 1e-10
-    # the last continuity column holds Ψ_end − Ψ(0): Ψ_end is the returned monodromy
-    assert np.allclose(np.asarray(cont)[2:, N - 1] + psi[:, 0], psi_T.ravel(order="F"),
-                       atol=1e-12)
+    guard = 0.15
+    fn = dp.orbit_functions(k, guard)
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        x = np.array([rng.uniform(-0.12, 0.12), rng.uniform(-0.3, 0.3)])
+        div = float(fn["power"](x, 0.8, q, ca.DM(0, 1), 0.0)[1])
+        h = 1e-6
+        fd = (dm.closed_loop_tilt_rhs(x + [0, h], 0.8, guard, q, k)[1]
+              - dm.closed_loop_tilt_rhs(x - [0, h], 0.8, guard, q, k)[1]) / (2 * h)
+        assert div == pytest.approx(fd, rel=1e-6, abs=1e-9)
 
 
 def test_multistart_keeps_the_best_converged_end_and_reports_every_start(monkeypatch):

@@ -226,18 +226,20 @@ def periodic_design(tmp_path_factory) -> Path:
     return small_periodic_result(tmp_path_factory.mktemp("periodic"), "periodic_small_station")
 
 
-def test_periodic_design_carries_its_cycle_windage(periodic_design):
-    """A periodic design's station carries each bin's orbit: its period and windage per
-    collocation interval as result.json stores them; u_j is the cycle's largest windage."""
+def test_periodic_design_carries_its_windage_law(periodic_design):
+    """A periodic design's station carries each bin's windage-law ceiling u_j as result.json
+    stores it, and the law's phase frequency is the rest tilt mode's, as in the NLP; the
+    windage the law commanded on each stored orbit never exceeds u_j."""
     d = periodic_design
     result = json.loads((d / "result.json").read_text())
     text = (f"name: s\nkind: simulate\nstation: {{from_design: {d.name}}}\n"
             f"wind: {{kind: steady, mean_m_s: 5.0, direction_deg: 30.0}}\n{SHORT}")
     study = resolved_study(parse_study_text(text, base_dir=d.parent), d.parent)
     sch = study.station.schedule
-    assert sch.cycle_windage == [o["windage"] for o in result["orbits"]]
-    assert sch.cycle_period_s == [o["period_s"] for o in result["orbits"]]
     assert sch.windage_max == [b["windage_max"] for b in result["design"]["schedule"]]
-    assert all(max(c) == pytest.approx(u, abs=1e-9) for c, u in zip(sch.cycle_windage,
-                                                                      sch.windage_max,
-                                                                      strict=True))
+    assert sch.windage_max == [o["windage_max"] for o in result["orbits"]]
+    assert all(max(o["windage"]) <= o["windage_max"] + 1e-12 for o in result["orbits"])
+    mode = Design.from_values(result["design"], constants=model_constants(
+        parse_study_dict(result["study"]))).tilt_terms([0.0]).mode
+    assert sch.swing_frequency_rad_s == pytest.approx(math.sqrt(mode.eigenvalue_rad2_s2),
+                                                      rel=1e-12)

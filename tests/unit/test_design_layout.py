@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from sailopt.problems import design as dn
-from sailopt.problems.design.layout import VariableLayout, base_name, bin_parts, with_monodromy
+from sailopt.problems.design.layout import VariableLayout, base_name, bin_parts
 
 SPEC = dn.DesignSpec(n_sails=1, bin_speeds_m_s=(3.0, 5.0, 7.0), tilt_limit_rad=0.17)
 
@@ -20,8 +20,8 @@ def test_layout_names_indices_and_blocks():
     assert layout.bin_index(1, "windage") == layout.index("bin1_windage")
     assert layout.names[layout.bin_slice(2)] == ["bin2_amplitude_rad", "bin2_windage",
                                                  "bin2_preload_m"]
-    assert base_name("bin2_windage") == "windage" and base_name("bin0_k3_windage_schedule") \
-        == "windage_schedule"
+    assert base_name("bin2_windage") == "windage" and base_name("bin0_n3_tilt_rad") \
+        == "tilt_rad"
     x = np.arange(len(layout), dtype=float)
     assert layout.value(x, "mast_length_m") == x[dn.DESIGN_NAMES.index("mast_length_m")]
     np.testing.assert_array_equal(layout.bin_values(x, "preload_m"),
@@ -43,22 +43,18 @@ def test_layout_edits_return_new_arrays():
     np.testing.assert_array_equal(layout.scales, [1.0, 1.0, 0.1, 1.0, 0.1])
 
 
-def test_periodic_bin_block_parts_and_monodromy_copy():
+def test_periodic_bin_block_parts():
     N, K = 4, 2
     names = [n for n, _, _ in dn.DesignSpec(
         n_sails=1, bin_speeds_m_s=(3.0, 5.0), tilt_limit_rad=0.17, power_model="periodic",
         n_intervals=N, degree=K).bin_variables()]
     n_nodes = N * (K + 1)
-    assert names[:2] == ["period_s", "preload_m"] and len(names) == 2 + 2 * n_nodes + N \
-        + 4 * n_nodes
+    assert names[:3] == ["period_s", "preload_m", "windage"] and len(names) == 3 + 2 * n_nodes
     block = np.arange(len(names), dtype=float)
-    T, s, Z, U, Psi = bin_parts(block, N, K)
-    assert (T, s) == (0.0, 1.0) and Z.shape == (2, n_nodes) and U.shape == (1, N)
+    T, s, u, Z = bin_parts(block, N, K)
+    assert (T, s, u) == (0.0, 1.0, 2.0) and Z.shape == (2, n_nodes)
     assert Z[0, 1] == block[names.index("n1_tilt_rad")]
-    assert U[0, 3] == block[names.index("k3_windage_schedule")]
-    assert Psi[2, 1] == block[names.index("n1_monodromy_01")]
-    new = with_monodromy(block, np.zeros((4, n_nodes)), N, K)
-    assert not new[-4 * n_nodes:].any() and block[-1] == len(names) - 1
+    assert Z[1, -1] == block[-1] == len(names) - 1
 
 
 def test_site_vector_and_coercion():

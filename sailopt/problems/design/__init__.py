@@ -39,7 +39,6 @@ from .spec import (
 )
 from .strategy import (
     best_over_sail_counts,
-    fill_monodromy,
     initial_guess,
     keep_best_start,
     periodic_start,
@@ -54,7 +53,7 @@ __all__ = [
     "FORCE_SCALE_N", "LIMITS", "OBJECTIVES", "OBJECTIVE_UNITS", "PARAMETERS", "POWER_MODELS",
     "SUCCESS", "DesignNLP", "DesignSolution", "DesignSpec", "Site", "VariableLayout",
     "base_name", "best_over_sail_counts", "bin_parts", "build_expressions", "design_nlp",
-    "fill_monodromy", "initial_guess", "keep_best_start", "objective_of", "periodic_start",
+    "initial_guess", "keep_best_start", "objective_of", "periodic_start",
     "perturbed_designs", "qs_spec", "require_converged", "solve_design", "solve_start",
     "start_designs", "status_of", "settle_flat_directions", "tighten_design_force_bound",
     "tighten_leg_rate_bound", "tighten_static_force_bound", "tilt_terms_of", "trim_windage",

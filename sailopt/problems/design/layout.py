@@ -1,6 +1,6 @@
 """The design NLP's decision vector by name: :class:`VariableLayout` maps each name to its index
 (the design values, then one block per wind bin), and the periodic model's bin block (period,
-preload, node states, windage schedule, variational matrix) by part (:func:`bin_parts`).
+preload, windage ceiling, node states) by part (:func:`bin_parts`).
 
 Numeric edits return a new array (:meth:`VariableLayout.with_values`, …): a solution is never
 changed in place."""
@@ -18,7 +18,6 @@ from sailopt import backend as bk
 from sailopt.physics.tilt import TILT_STATE_NAMES, TILT_STATE_SCALE
 
 _BIN_PREFIX = re.compile(r"^bin\d+_(?:[nk]\d+_)?")
-_MONODROMY = ("00", "10", "01", "11")
 
 
 def base_name(name: str) -> str:
@@ -131,45 +130,27 @@ class VariableLayout:
 
 
 def periodic_bin_variables(n_intervals: int, degree: int) -> list[tuple[str, str, float]]:
-    """(name, unit, scale) of one bin's variables: period, preload, node states (node-major:
-    φ then φ̇ of node 0, ...), windage per interval, then the scaled variational matrix Ψ at
-    every node (node-major, column-major Ψ₀₀, Ψ₁₀, Ψ₀₁, Ψ₁₁)."""
-    rows = [("period_s", "s", 1.0), ("preload_m", "m", 0.05)]
+    """(name, unit, scale) of one bin's variables: period, preload, the windage law's ceiling
+    u_j (:func:`sailopt.physics.tilt.phase_locked_windage`), then the node states (node-major:
+    φ then φ̇ of node 0, ...)."""
+    rows = [("period_s", "s", 1.0), ("preload_m", "m", 0.05), ("windage", "-", 1.0)]
     n_nodes = n_intervals * (degree + 1)
     for i in range(n_nodes):
         rows += [(f"n{i}_{name}", unit, sc) for name, unit, sc in
                  zip(TILT_STATE_NAMES, ("rad", "rad/s"), TILT_STATE_SCALE, strict=True)]
-    rows += [(f"k{i}_windage_schedule", "-", 1.0) for i in range(n_intervals)]
-    rows += [(f"n{i}_monodromy_{rc}", "-", 1.0) for i in range(n_nodes) for rc in _MONODROMY]
     return rows
 
 
-def _ends(n_intervals: int, degree: int):
-    n = n_intervals * (degree + 1)
-    z_end = 2 + 2 * n
-    u_end = z_end + n_intervals
-    return n, z_end, u_end
+PERIODIC_STATE_START = 3
+"""Index of the first node state in a periodic bin block (after T, s and u)."""
 
 
 def bin_parts(w, n_intervals: int, degree: int):
-    """(T, s, Z 2×n_nodes, U 1×N, Ψ 4×n_nodes) of one periodic bin block (numpy or CasADi),
-    in the order of :func:`periodic_bin_variables`."""
-    n, z_end, u_end = _ends(n_intervals, degree)
+    """(T, s, u, Z 2×n_nodes) of one periodic bin block (numpy or CasADi), in the order of
+    :func:`periodic_bin_variables`."""
+    n = n_intervals * (degree + 1)
+    z0 = PERIODIC_STATE_START
     if bk.is_symbolic(w):
-        return (w[0], w[1], ca.reshape(w[2:z_end], 2, n),
-                ca.reshape(w[z_end:u_end], 1, n_intervals), ca.reshape(w[u_end:], 4, n))
+        return w[0], w[1], w[2], ca.reshape(w[z0:z0 + 2 * n], 2, n)
     w = np.asarray(w, dtype=float)
-    return (float(w[0]), float(w[1]), w[2:z_end].reshape(n, 2).T, w[z_end:u_end][None, :],
-            w[u_end:].reshape(n, 4).T)
-
-
-def with_monodromy(block, psi, n_intervals: int, degree: int) -> np.ndarray:
-    """A copy of a numeric periodic bin block with Ψ (4 × n_nodes) written in."""
-    out = np.array(block, dtype=float)
-    out[_ends(n_intervals, degree)[2]:] = np.asarray(psi).T.ravel()
-    return out
-
-
-def identity_nodes(n_nodes: int) -> np.ndarray:
-    """Ψ = I at every node: a placeholder that the collocated variational equation replaces."""
-    return np.tile([1.0, 0.0, 0.0, 1.0], n_nodes)
+    return float(w[0]), float(w[1]), float(w[2]), w[z0:z0 + 2 * n].reshape(n, 2).T

@@ -296,19 +296,17 @@ class DesignNLP:
         return lo, hi
 
     def default_bounds(self) -> dict[str, tuple[float, float]]:
-        """Bounds a caller may leave out: the cylinder lengths (the leg rows bound them), the
-        periodic windage schedule [u_min (vented), 1] and the variational matrix Ψ (±1000)."""
-        return {"leg_length_closed_m": (0.0, 1e3), "leg_length_open_m": (0.0, 1e3),
-                "windage_schedule": (self.spec.constants.vented_windage, 1.0)} | {
-                    f"monodromy_{rc}": (-1e3, 1e3) for rc in ("00", "10", "01", "11")}
+        """Bounds a caller may leave out: the cylinder lengths (the leg rows bound them)."""
+        return {"leg_length_closed_m": (0.0, 1e3), "leg_length_open_m": (0.0, 1e3)}
 
     def x_bounds(self, bounds: dict[str, tuple[float, float]]) -> tuple[np.ndarray, np.ndarray]:
-        """Physical bounds per variable name; bin variables by their base name for all bins (the
-        cylinder's closed and open lengths default to [0, 1000] m: the leg rows bound them)."""
+        """Physical bounds per variable name; bin variables by their base name for all bins, or
+        one bin's by its full name (``bin0_amplitude_rad``; the cylinder's closed and open
+        lengths default to [0, 1000] m: the leg rows bound them)."""
         bounds = self.default_bounds() | bounds
         lo, hi = [], []
         for name in self.x_names:
-            base = base_name(name)
+            base = name if name in bounds else base_name(name)
             if base not in bounds:
                 raise ValueError(f"bounds must give {base!r} (lower, upper)")
             a, b = (float(v) for v in bounds[base])

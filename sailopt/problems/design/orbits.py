@@ -24,7 +24,7 @@ import numpy as np
 
 from sailopt.physics.station import Design, TiltTerms
 
-from .layout import VariableLayout
+from .layout import PERIODIC_STATE_START, VariableLayout
 from .nlp import DesignNLP, design_nlp, tilt_terms_of
 from .periodic import periodic_bins
 from .rows import Rows, resolve_bounds
@@ -136,6 +136,7 @@ def best_orbits(nlp: DesignNLP, x: np.ndarray, site: Site, limits: dict, bounds:
     spec, layout = nlp.spec, nlp.layout
     solver = bin_orbit_nlp(spec)
     lbx, ubx = nlp.x_bounds(bounds)
+    z0 = PERIODIC_STATE_START
     n_state = 2 * spec.n_intervals * (spec.degree + 1)
     out = np.array(x, dtype=float)
     every = []
@@ -145,7 +146,7 @@ def best_orbits(nlp: DesignNLP, x: np.ndarray, site: Site, limits: dict, bounds:
         ends = []
         for factor in START_AMPLITUDE_FACTORS:
             block = np.array(x[sl], dtype=float)
-            block[2:2 + n_state] *= factor  # φ and φ̇ at every node: same period, other swing
+            block[z0:z0 + n_state] *= factor  # φ and φ̇ at every node: same period, other swing
             ends.append(solver.solve(station, limits, lbx[sl], ubx[sl], block))
         good = [e for e in ends if e.ok]
         if good:

@@ -61,20 +61,28 @@ def guard_amplitude_rad(tilt_limit_rad: float, k: tilt.ModelConstants) -> float:
     return (1.0 - 3.5 * k.verification_margin) * tilt_limit_rad
 
 
+def incidence_limit_rad(stall_angle_rad, k: tilt.ModelConstants):
+    """The largest apparent incidence (rad) a design cycle may meet: the smooth minimum of
+    (1 − m) β_M and β_M less ``stall_onset_widths`` stall widths (below the stall blend's
+    onset), β_M ``stall_angle_rad`` (float or CasADi)."""
+    m = k.verification_margin
+    return bk.smooth_min((1.0 - m) * stall_angle_rad,
+                         stall_angle_rad - k.stall_onset_widths * k.stall_width_rad, 1e-4)
+
+
 def quasi_static_bins(spec: DesignSpec, layout: VariableLayout, x, design: Design,
                       terms: TiltTerms, omega_rad_s, wind_at_sail_m_s: list, site: Site,
                       rows: Rows):
     """Rows and outputs of the harmonic cycle of every bin (β_j, u_j, s_j of ``x`` by name).
     Returns (power list, outputs dict of per-bin lists)."""
     k = spec.constants
-    m, mu, probe = k.verification_margin, k.stability_margin, k.amplitude_probe
+    mu, probe = k.stability_margin, k.amplitude_probe
     guard = guard_amplitude_rad(spec.tilt_limit_rad, k)
     powers, outs = [], {key: [] for key in OUTPUTS}
     g_norm = terms.leg_rate_norm_m_rad
     c_phi, friction = terms.damping_Nms_rad, terms.friction_work_per_rad_J
     stall = terms.stall_angle_rad
-    inc_limit = bk.smooth_min((1.0 - m) * stall, stall - k.stall_onset_widths * k.stall_width_rad,
-                              1e-4)
+    inc_limit = incidence_limit_rad(stall, k)
     cd_limit = k.ring_wing(terms.aspect_ratio, stall).coefficients(inc_limit)[1]
     for j, v in enumerate(spec.bin_speeds_m_s):
         beta, u, s = (layout.bin_value(x, j, n) for n in ("amplitude_rad", "windage",

@@ -14,9 +14,10 @@ import numpy as np
 from sailopt.physics.tilt import breakdown_angle_rad
 
 from . import periodic as dp
-from .layout import bin_parts, with_monodromy
+from .layout import bin_name
 from .nlp import DesignNLP, design_nlp, tilt_terms_of
 from .orbits import StageRecord, best_orbits
+from .rows import WORK_ROW_J
 from .solution import DesignSolution, settle_flat_directions, trim_windage
 from .spec import DESIGN_NAMES, OBJECTIVE_UNITS, DesignSpec, Site, qs_spec
 
@@ -91,29 +92,10 @@ def initial_guess(nlp: DesignNLP, design0: dict, site, bounds, limits=None) -> n
     terms = tilt_terms_of(outs, beta_m)
     for j in range(spec.n_bins):
         x = layout.with_bin_block(x, j, dp.initial_bin_block(
-            terms, float(site.air_density_kg_m3), float(outs["wind_at_sail_m_s"][j]),
-            min(beta_m, spec.tilt_limit_rad), bounds["period_s"],
-            (nlp.default_bounds() | bounds)["windage_schedule"], spec.n_intervals,
-            spec.degree, spec.constants))
-    return fill_monodromy(nlp, x, site)
-
-
-def fill_monodromy(nlp: DesignNLP, x: np.ndarray, site) -> np.ndarray:
-    """A periodic x with every bin's Ψ nodes set to the collocated variational equation along
-    its orbit (:func:`~.periodic.monodromy_nodes`)."""
-    spec, layout = nlp.spec, nlp.layout
-    site = Site.of(site)
-    N, K = spec.n_intervals, spec.degree
-    _, outs = nlp.evaluate(x, site)
-    terms = tilt_terms_of(outs)
-    for j in range(spec.n_bins):
-        block = layout.bin_block(x, j)
-        T, s, Z, U, _ = bin_parts(block, N, K)
-        q = terms.parameters(float(outs["wind_at_sail_m_s"][j]),
-                             -float(s) / terms.leg_rate_norm_m_rad,
-                             float(site.air_density_kg_m3), spec.constants.generator_efficiency)
-        psi, _ = dp.monodromy_nodes(Z, U, T, q, N, K, spec.constants)
-        x = layout.with_bin_block(x, j, with_monodromy(block, psi, N, K))
+            terms, layout.value(x, "stiffness_N_m"), float(site.air_density_kg_m3),
+            float(outs["wind_at_sail_m_s"][j]), min(beta_m, spec.tilt_limit_rad),
+            bounds["period_s"], (spec.constants.vented_windage, bounds["windage"][1]),
+            spec.n_intervals, spec.degree, spec.constants))
     return x
 
 
@@ -132,9 +114,8 @@ def periodic_start(nlp: DesignNLP, qs: DesignSolution, bounds: dict, site) -> np
     beta, u, s = (qs.bin_values(n) for n in ("amplitude_rad", "windage", "preload_m"))
     for j in range(spec.n_bins):
         x = layout.with_bin_block(x, j, dp.bin_block_from_cycle(
-            period, beta[j], u[j], s[j], (nlp.default_bounds() | bounds)["windage_schedule"],
-            spec.n_intervals, spec.degree))
-    return fill_monodromy(nlp, x, site)
+            period, beta[j], u[j], s[j], spec.n_intervals, spec.degree))
+    return x
 
 
 def perturbed_designs(design0: dict, n_extra: int = 2, relative: float = 0.1,
@@ -214,6 +195,16 @@ def _solve_one(spec, site, limits, bounds, design0, stages, relax_force) -> Desi
     x0 = initial_guess(nlp, design0, site, bounds, limits)
     final = nlp.solve(site, limits, bounds, x0)
     stages.append(("cold start", final))
+    dead = _dead_bins(nlp, final) if not final.ok else []
+    if dead:
+        bounds = dict(bounds) | {bin_name(j, "amplitude_rad"): (0.0, 0.0)
+                                 for j in dead}
+        x0 = nlp.layout.with_bin_values(x0, "amplitude_rad", [
+            0.0 if j in dead else v for j, v in enumerate(nlp.layout.bin_values(
+                x0, "amplitude_rad"))])
+        final = nlp.solve(site, limits, bounds, x0)
+        speeds = ", ".join(f"{spec.bin_speeds_m_s[j]:g}" for j in dead)
+        stages.append((f"bins {speeds} m/s at rest (the wind's work below friction's)", final))
     if not final.ok:
         lo, hi = bounds["leg_force_design_N"]
         relaxed = dict(bounds) | {"leg_force_design_N": (lo, hi * relax_force)}
@@ -226,6 +217,19 @@ def _solve_one(spec, site, limits, bounds, design0, stages, relax_force) -> Desi
     if final.ok:
         final = settle_flat_directions(nlp, trim_windage(nlp, final, site), site)
     return final
+
+
+def _dead_bins(nlp: DesignNLP, failed: DesignSolution) -> list[int]:
+    """The bins whose energy balance IPOPT left violated at a failed end: a bin the wind cannot
+    swing against the legs' friction has only β = 0, an isolated feasible point that an
+    interior-point method approaches without reaching (W_wind ∝ β² against W_f ∝ β near
+    rest), so the study's retry holds those bins at rest."""
+    tags = [f"bin {v:g} m/s: PTO + friction work within wind work"
+            for v in nlp.spec.bin_speeds_m_s]
+    tol = WORK_ROW_J * 1e-6
+    return [j for j, tag in enumerate(tags)
+            if any(name == tag and value > float(hi) + tol
+                   for name, value, _lo, hi, *_ in failed.rows)]
 
 
 def _solve_periodic(spec, site, limits, bounds, design0, stages) -> DesignSolution:
