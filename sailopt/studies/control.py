@@ -168,7 +168,9 @@ def run_control(study: ControlStudy, base_dir: Path | None = None, quiet: bool =
                                       f"{len(log.status)} solves")
     b = outcome.bundle
     every = max(1, sim_cfg.output_every // max(1, int(round(c.period_s / step))))
-    b.add_table("control_log", ["time_s", *[f"preload_cmd_{i}_m" for i in range(1, 7)],
+    # legs by the platform's names, the seeds' 3–8 (as the time series and sizing CSVs)
+    legs = loop.model.geometry.leg_names
+    b.add_table("control_log", ["time_s", *[f"preload_cmd_{n}_m" for n in legs],
                                 "status", "return_moment_target_Nm", "wind_plane_tilt_rad"],
                 [[t, *cmd.tolist(), st, m, ph] for t, cmd, st, m, ph in
                  zip(log.time_s[::every], log.preload_command_m[::every], log.status[::every],
