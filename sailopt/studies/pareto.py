@@ -10,6 +10,7 @@ same computations wherever they run, so the front is identical to the serial one
 from __future__ import annotations
 
 import math
+import sys
 from functools import partial
 from pathlib import Path
 
@@ -32,9 +33,17 @@ def _point_file(store: Path, n_sails: int, index: int) -> Path:
     return store / f"pareto-n{n_sails}-{index:03d}.json"
 
 
-def _stored_points(folders: list[Path], n_sails: int, key: dict) -> list[FrontPoint]:
+def _say(line: str) -> None:
+    """A line about a stored point that ``--resume`` does not reuse (on stderr, also with
+    ``--quiet``: it is a warning, not progress)."""
+    sys.stderr.write(f"  pareto --resume: {line}\n")
+    sys.stderr.flush()
+
+
+def _stored_points(folders: list[Path], n_sails: int, key: dict, say=_say) -> list[FrontPoint]:
     """The leading run of stored points of this chain that belong to this very study (from the
-    running study's hidden folder, else the previous result's points/)."""
+    running study's hidden folder, else the previous result's points/); a point whose hash does
+    not match ends the run, said in one line."""
     out = []
     for i in range(10_000):
         path = next((f / _point_file(f, n_sails, i).name for f in folders
@@ -43,12 +52,49 @@ def _stored_points(folders: list[Path], n_sails: int, key: dict) -> list[FrontPo
             break
         data = read_sealed(path)  # unreadable or its hash does not match: recomputed from here
         if data is None or data.get("key") != key or not isinstance(data.get("point"), dict):
+            say(f"points/{path.name}: " + ("not a point file with a matching SHA-256"
+                                           if data is None else "a point of another study")
+                + "; recomputed with the points after it")
             break
         try:
             out.append(FrontPoint.from_dict(data["point"]))
         except TypeError:
+            say(f"points/{path.name}: not a point record; recomputed with the points after it")
             break
     return out
+
+
+def _trusted(study: ParetoStudy, n_sails: int, points: list[FrontPoint], inputs,
+             say=_say) -> list[FrontPoint]:
+    """The leading stored points that pass the certificate's re-evaluation
+    (:func:`.stored_points.trusted_prefix`): a point edited and re-sealed is recomputed."""
+    from .stored_points import trusted_prefix
+
+    return points[:trusted_prefix(study, n_sails, [p.to_dict() for p in points], say, inputs)]
+
+
+def _chain_accepted(study: ParetoStudy, counts: list[int], inputs, say=_say):
+    """For ``run_points``: whether a stored chain result (distributed runs store a sail count's
+    whole chain as one point) may be reused: all its points re-evaluated like ``check`` does;
+    a chain with a failing point is recomputed whole (one Dask task)."""
+    n_eps = len(study.pareto.values())
+
+    def accept(i: int, res: dict) -> bool:
+        n = counts[i]
+        pts = res.get("points") if isinstance(res, dict) else None
+        if not isinstance(pts, list) or len(pts) != n_eps \
+                or not all(isinstance(p, dict) for p in pts):
+            say(f"the stored chain of {n} sails is not a whole chain; recomputed")
+            return False
+        lines: list[str] = []
+        from .stored_points import trusted_prefix
+
+        if trusted_prefix(study, n, pts, lines.append, inputs) == n_eps:
+            return True
+        say(f"{lines[0].split(';')[0]}; the chain of {n} sails recomputed")
+        return False
+
+    return accept
 
 
 def pareto_chain(payload: dict, base_dir: Path | None = None, store: Path | None = None,
@@ -98,16 +144,20 @@ def run_pareto(study: ParetoStudy, base_dir: Path | None = None, quiet: bool = F
     store = points_store(ex.out_dir) if ex.out_dir is not None else None
     chains: dict[int, list[FrontPoint]] = {}
     reused = 0
+    inputs = problem_inputs(study) if ex.resume else None
     if distributed:
         payloads = [{"study": study_json, "n_sails": n} for n in counts]
-        run = run_points("pareto-chain", payloads, partial(pareto_chain, base_dir=base_dir), ex)
+        run = run_points("pareto-chain", payloads, partial(pareto_chain, base_dir=base_dir), ex,
+                         accept=_chain_accepted(study, counts, inputs) if ex.resume else None)
         for n, res in zip(counts, run.results, strict=True):
             chains[n] = [FrontPoint.from_dict(d) for d in res["points"]]
     else:
         for n in counts:
             key = {"study": study_json, "n_sails": n}
             folders = [store, ex.out_dir / "points"] if store is not None else []
-            done = _stored_points(folders, n, key) if ex.resume else []
+            # hash-checked, then re-evaluated as check does (a re-sealed edit is recomputed)
+            done = _trusted(study, n, _stored_points(folders, n, key), inputs) \
+                if ex.resume else []
             reused += len(done)
             bar = build.ProgressBar(f"budgets solved, {n} sail(s)", len(study.pareto.values()),
                                     quiet=ex.quiet)

@@ -129,9 +129,11 @@ def _client(ex: Execution):
 
 
 def run_points(name: str, payloads: list[dict], fn: Callable[[dict], dict],
-               ex: Execution) -> PointRun:
+               ex: Execution, accept: Callable[[int, dict], bool] | None = None) -> PointRun:
     """Compute ``fn(payload)`` for every payload (skipping stored ones when resuming), storing each
-    result atomically as it finishes; returns the results in input order."""
+    result atomically as it finishes; returns the results in input order. ``accept(i, result)``
+    (resume only) re-checks a stored result whose hash matches (the hash is a checksum, not a
+    signature): one it rejects is computed again."""
     keys = [point_key(name, p) for p in payloads]
     results: list[dict | None] = [None] * len(payloads)
     run = PointRun(results=[], keys=keys)
@@ -139,6 +141,8 @@ def run_points(name: str, payloads: list[dict], fn: Callable[[dict], dict],
     if ex.resume:
         for i, (k, p) in enumerate(zip(keys, payloads, strict=True)):
             results[i] = _existing(ex.out_dir, k, p)
+            if results[i] is not None and accept is not None and not accept(i, results[i]):
+                results[i] = None
         run.reused = sum(r is not None for r in results)
     todo = [i for i, r in enumerate(results) if r is None]
     done = len(payloads) - len(todo)

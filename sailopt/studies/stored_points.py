@@ -138,6 +138,33 @@ class PointChecker:
         return fresh, checks, n_diff
 
 
+def trusted_prefix(study: ParetoStudy, n_sails: int, points: list[dict], say,
+                   inputs=None) -> int:
+    """How many leading stored points of the chain of ``n_sails`` sails ``--resume`` may reuse:
+    each (a ``FrontPoint`` dict, already hash-checked) re-evaluated the way ``sailopt check``
+    does (:class:`PointChecker`: its figures at its stored x, its ε and sail count, its rows,
+    multipliers and a warm KKT re-solve), up to the first that fails. The hash is a checksum,
+    not a signature: a point edited and re-sealed with a fresh SHA-256 passes it but not this.
+    ``say(line)`` gets one line for the failing point (the chain is recomputed from it: its
+    successors were warm-started from it)."""
+    if not points:
+        return 0
+    checker = PointChecker(study, n_sails, inputs)
+    for i, point in enumerate(points):
+        try:
+            _, checks, n_diff = checker.check(i, point)
+            bad = [c.name for c in checks if not c.ok]
+        except (ValueError, TypeError, KeyError, IndexError) as exc:
+            n_diff, bad = 1, [f"{type(exc).__name__}: {str(exc).splitlines()[0][:80]}"]
+        if n_diff or bad:
+            after = len(points) - i - 1
+            say(f"points/pareto-n{n_sails}-{i:03d}.json: the stored point fails its "
+                f"re-evaluation ({bad[0] if bad else 'a figure differs'}); recomputed"
+                + (f", with the {after} stored point(s) after it" if after else ""))
+            return i
+    return len(points)
+
+
 def _limits(inputs, study: ParetoStudy, eps: float) -> dict:
     return dict(inputs.limits) | {study.pareto.limit: float(eps)}
 

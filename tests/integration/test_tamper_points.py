@@ -13,7 +13,9 @@ What each property proves:
   area), every component of x, and ε fail it. The multipliers are certified within their own
   tolerance and up to their non-uniqueness (test_tamper.py tests the determined ones); the
   iteration count is a record of the search that no check can recompute (named in README
-  "The certificate")."""
+  "The certificate");
+- ``--resume`` does not trust a re-sealed point either: it re-evaluates every stored point as
+  ``check`` does and recomputes one that fails, saying so in one line."""
 
 import json
 import math
@@ -127,6 +129,54 @@ def test_resume_recomputes_an_edited_point_and_its_successors(front, tmp_path, c
     assert r == genuine
     records, checks = sealed_points(d / "points")
     assert len(records) == N_POINTS and all(c.ok for c in checks)
+
+
+def test_resume_recomputes_a_resealed_edited_point(front, tmp_path, capsys):
+    """The hash is a checksum, not a signature: a point whose AEP and cost were edited and then
+    re-sealed with a fresh SHA-256 passes it, so ``--resume`` re-evaluates every stored point as
+    ``check`` does, says in one line that this one fails, and recomputes it (and the chain
+    after it): the result equals the untampered one."""
+    study, out = front
+    d = tmp_path / "front"
+    shutil.copytree(out, d)
+    genuine = json.loads((d / "result.json").read_text())
+    rec = json.loads((d / "points" / POINT).read_text())
+    rec.pop("sha256")
+    rec["point"]["aep_J"] *= 1.5
+    rec["point"]["cost"] = 1234.0
+    (d / "points" / POINT).write_text(sealed_text(rec))
+    assert unsealed((d / "points" / POINT).read_text()) is not None  # the hash holds
+    capsys.readouterr()
+    assert main(["run", str(study), "--out", str(d), "--quiet", "--resume"]) == 0
+    err = capsys.readouterr().err
+    said = [ln for ln in err.splitlines() if "pareto --resume:" in ln]
+    assert len(said) == 1 and f"points/{POINT}: the stored point fails its re-evaluation" \
+        in said[0] and "recomputed" in said[0], err
+    r = json.loads((d / "result.json").read_text())
+    assert r["run"]["pareto_points_reused"] == 1  # the point before it, re-evaluated, reused
+    genuine.pop("run"), r.pop("run")
+    assert r == genuine
+    assert json.loads((d / "points" / POINT).read_text())["point"]["cost"] != 1234.0
+    records, checks = sealed_points(d / "points")
+    assert len(records) == N_POINTS and all(c.ok for c in checks)
+
+
+def test_a_distributed_resume_recomputes_a_chain_with_a_resealed_edit(front):
+    """With ``--workers``/``--scheduler`` a sail count's chain is one stored point: ``--resume``
+    re-evaluates its points too and recomputes the whole chain when one fails (one line)."""
+    from sailopt.studies.pareto import _chain_accepted
+
+    _, out = front
+    result = json.loads((out / "result.json").read_text())
+    study = parse_study_dict(result["study"], "test")
+    chain = {"points": [json.loads(p.read_text())["point"]
+                        for p in sorted((out / "points").glob("pareto-n2-*.json"))]}
+    said: list[str] = []
+    accept = _chain_accepted(study, [2], None, said.append)
+    assert accept(0, chain) and not said
+    chain["points"][1]["cost"] = 1234.0
+    assert not accept(0, chain)
+    assert len(said) == 1 and "the chain of 2 sails recomputed" in said[0], said
 
 
 def test_the_genuine_point_passes_the_point_checks(front, checker):
