@@ -1,10 +1,9 @@
 """A small periodic design result written by the current code into a tmp folder, for tests that
-need one: the periodic design study is an example (examples/periodic/), not a shipped result,
-since its designs do not hold in the consistent 3-D model yet (issue 15).
+need one and should not wait for the shipped periodic study (minutes).
 
 The NLP's result is written as ``sailopt run`` writes it, without the 3-D verification that
 ``run`` adds after the solve: the tests using it read the design NLP's own record (orbits,
-sensitivities), which a failed 3-D verification leaves as it is."""
+sensitivities)."""
 
 from pathlib import Path
 

@@ -1,7 +1,8 @@
 """A design result's solution rebuilt from what result.json stores of the design (for
 ``sailopt check``): the design values, the per-bin schedule (quasi-static) or the orbits (periodic:
-period, preload, the windage law's ceiling, node states), evaluated with the study's current NLP model. Every figure of the result is then rebuilt
-from this solution by the very code ``sailopt run`` uses (:func:`.design.design_outcome`).
+period, preload, the windage law's ceiling, node states), evaluated with the study's current NLP
+model. Every figure of the result is then rebuilt from this solution by the very code
+``sailopt run`` uses (:func:`.design.design_outcome`).
 
 What is not a function of the design is a solver record: IPOPT's status and stages, the
 starts, the other sail counts' ends and (periodic) the homotopy's quasi-static first stage; they

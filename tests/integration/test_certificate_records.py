@@ -126,8 +126,7 @@ def test_solver_record_edits_fail(design_dir, tmp_path, capsys, edit, text):
 @pytest.fixture(scope="module")
 def periodic_dir(tmp_path_factory):
     """A small periodic design result written by the current code (three bins, six wind
-    directions; the periodic study is an example, not a shipped result, see
-    examples/periodic/)."""
+    directions: seconds, where the shipped periodic study takes minutes)."""
     from tests.periodic_small import small_periodic_result
 
     return small_periodic_result(tmp_path_factory.mktemp("periodic"), "periodic_small_records")

@@ -15,7 +15,6 @@ from sailopt.cli import main
 from sailopt.physics import platform as pf
 from sailopt.physics import tilt as dm
 from sailopt.physics.station import Design
-from sailopt.problems.collocation.periodic import collocation_residuals
 from sailopt.problems.design import periodic as dp
 from sailopt.problems.design.quasi_static import guard_amplitude_rad
 from sailopt.studies import orbit_check

@@ -219,8 +219,8 @@ def test_validate_reads_the_design_result(tmp_path, capsys):
 
 @pytest.fixture(scope="module")
 def periodic_design(tmp_path_factory) -> Path:
-    """A small periodic design result written by the current code (the periodic study is an
-    example, not a shipped result: see examples/periodic/)."""
+    """A small periodic design result written by the current code (seconds, where the shipped
+    periodic study takes minutes)."""
     from tests.periodic_small import small_periodic_result
 
     return small_periodic_result(tmp_path_factory.mktemp("periodic"), "periodic_small_station")

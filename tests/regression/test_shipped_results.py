@@ -14,10 +14,11 @@ from sailopt.studies.results import to_json_text
 ROOT = Path(__file__).resolve().parents[2]
 REL_TOL = 1e-6  # numbers may differ in the last bits between machines/BLAS builds
 ABS_TOL = 1e-9
-"""Absolute slack (SI units of each figure) of every shipped study. The per-study table of larger
-slacks is gone with its only entry: the periodic design study (1e-4, for the nearly flat neutral
-tilt and preload of its 1 m/s orbit) was withdrawn to examples/periodic/ (issue 15: its design
-does not hold in the 3-D model), and no shipped study needs more than this default."""
+"""Absolute slack (SI units of each figure) of every shipped study. No study needs more: the
+periodic study's resting 1 m/s orbit, whose period, windage and preload were flat directions
+(they moved by 2 % between runs), is set to a canonical rest after the solve
+(:func:`sailopt.problems.design.solution.settle_resting_orbits`), the cylinder lengths likewise
+(:func:`~sailopt.problems.design.solution.settle_cylinder_lengths`)."""
 MACHINE_DEPENDENT = {"iterations", "total_iterations", "stages", "starts", "wall_time_s"}
 """Records of the search, not figures of the answer: IPOPT's iteration counts and the ends of
 the starts that are not kept depend on rounding (another CPU's libm took a quasi-static stage

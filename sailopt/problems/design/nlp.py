@@ -32,7 +32,7 @@ from sailopt.physics import platform as pf
 from sailopt.physics import platform_symmetry as symmetry
 from sailopt.physics import wind
 from sailopt.physics.body import GRAVITY_M_S2
-from sailopt.physics.station import Design, TiltTerms
+from sailopt.physics.station import Design
 from sailopt.physics.tilt import wind_at_height_m_s
 
 from .layout import base_name
@@ -48,6 +48,7 @@ from .spec import (
     DesignSpec,
     Site,
     status_of,
+    tilt_terms_of,  # noqa: F401  (the design package and its strategy read it here)
 )
 
 _CACHE_SIZE = 8
@@ -194,19 +195,6 @@ def build_expressions(spec: DesignSpec, x, site: Site):
         "arm_m": terms.arm_m, "tilt_damping_Nms_rad": terms.damping_Nms_rad,
         "tilt_friction_Nm": terms.friction_moment_Nm, "survival_drag_N": f_fold})
     return rows, outputs
-
-
-def tilt_terms_of(outputs: dict, stall_angle_rad: float | None = None) -> TiltTerms:
-    """The numeric tilt terms of a model evaluation (:meth:`DesignNLP.evaluate`'s outputs);
-    ``stall_angle_rad`` overrides the evaluated β_M."""
-    beta_m = outputs["breakdown_angle_rad"] if stall_angle_rad is None else stall_angle_rad
-    return TiltTerms(
-        inertia_kg_m2=outputs["inertia_kg_m2"], stiffness_Nm_rad=outputs["tilt_stiffness_Nm_rad"],
-        damping_Nms_rad=outputs["tilt_damping_Nms_rad"],
-        friction_work_per_rad_J=4.0 * outputs["tilt_friction_Nm"],
-        friction_moment_Nm=outputs["tilt_friction_Nm"], arm_m=outputs["arm_m"],
-        area_m2=outputs["planform_area_m2"], aspect_ratio=outputs["aspect_ratio"],
-        stall_angle_rad=beta_m, leg_rate_norm_m_rad=outputs["leg_rate_norm_m_rad"])
 
 
 class DesignNLP:

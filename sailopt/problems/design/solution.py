@@ -10,11 +10,13 @@ from dataclasses import dataclass, field, fields, replace
 import numpy as np
 
 from sailopt.errors import NotConvergedError
+from sailopt.physics import tilt
 from sailopt.physics.station import Design, ModelConstants
 
 from .. import portable
+from .layout import PERIODIC_STATE_START, bin_parts
 from .quasi_static import trimmed_windage
-from .spec import DESIGN_NAMES, DesignSpec
+from .spec import DESIGN_NAMES, DesignSpec, Site, tilt_terms_of
 
 
 @dataclass
@@ -164,11 +166,84 @@ def _lowered_to_rows(nlp, sol: DesignSolution, site, variable: str, holds) -> De
     return replace(out, objective_value=objective_of(nlp.spec, out.x, out.outputs))
 
 
+_CLOSED_SIDE = "within the cylinder's closed and open lengths (closed side)"
+_OPEN_SIDE = "within the cylinder's closed and open lengths (open side)"
+_DEAD_LENGTH = "leg stroke within what a cylinder of the closed length gives"
+
+
+def settle_cylinder_lengths(nlp, sol: DesignSolution, site) -> DesignSolution:
+    """The cylinder's closed length L_c (m) raised to the largest the sampled poses allow
+    (min L_i less the sampling margin) and its open length L_o (m) set to what a cylinder of
+    that closed length gives, 2 L_c − d (d the dead length), within the legs' length limit. L_c
+    and L_o enter no objective and no other row, so the optimum is flat along them (IPOPT ends
+    anywhere on 2 L_c − L_o ≥ d: 2.9012 against 2.9014 m between two runs of the periodic study);
+    this canonical pair is the longest stroke a cylinder that fits gives, the same on any
+    machine. Unchanged when the rows are not there or the pair would not hold."""
+    closed = [v - lo for name, v, lo, _hi, _u in sol.rows if name.endswith(_CLOSED_SIDE)]
+    opened = [v - lo for name, v, lo, _hi, _u in sol.rows if name.endswith(_OPEN_SIDE)]
+    dead = [lo for name, _v, lo, _hi, _u in sol.rows if name == _DEAD_LENGTH]
+    longest = [hi for name, _v, _lo, hi, _u in sol.rows
+               if name.endswith(" length") and name.startswith("pose ")]
+    if not (closed and opened and dead):
+        return sol
+    L_c, L_o = sol.value("leg_length_closed_m"), sol.value("leg_length_open_m")
+    tight_c = L_c + min(closed)  # rows L_i − L_c ≥ margin
+    least_o = L_o - min(opened)  # rows L_o − L_i ≥ margin
+    new_o = 2.0 * tight_c - dead[0]
+    if longest:
+        new_o = min(new_o, min(longest))
+    if new_o < least_o:
+        return sol
+    x = nlp.layout.with_values(sol.x, {"leg_length_closed_m": tight_c,
+                                       "leg_length_open_m": new_o})
+    out = _re_evaluated(nlp, sol, x, site)
+    return out if len(out.violations()) <= len(sol.violations()) else sol
+
+
+def settle_resting_orbits(nlp, sol: DesignSolution, site) -> DesignSolution:
+    """A periodic bin whose orbit does not swing (tilt and rate constant to 1e-7) rests at an
+    equilibrium, where the period, the windage ceiling and the preload are flat directions:
+    such a bin is set to the canonical rest — windage vented (u_j = u_min, so the law commands
+    u_min in every state), period 2π/ω₀ of the rest mode, the preload that centres the rest at
+    φ = 0 against the vented sail's moment (k|g|s = M_a(0, 0, u_min)) and every node at rest.
+    Kept only where no row is violated more than before."""
+    spec, layout = nlp.spec, nlp.layout
+    if not spec.periodic:
+        return sol
+    k = spec.constants
+    N, K = spec.n_intervals, spec.degree
+    terms = tilt_terms_of(sol.outputs)
+    x = np.array(sol.x, dtype=float)
+    changed = False
+    for j in range(spec.n_bins):
+        _T, _s, _u, Z = bin_parts(layout.bin_block(x, j), N, K)
+        if np.ptp(Z[0]) > 1e-7 or np.max(np.abs(Z[1])) > 1e-7:
+            continue
+        q = terms.parameters(float(sol.outputs["wind_at_sail_m_s"][j]), 0.0,
+                             float(site.air_density_kg_m3), k.generator_efficiency)
+        moment = float(tilt.aero_moment_Nm(0.0, 0.0, k.vented_windage, q, k))
+        preload = moment / (sol.value("stiffness_N_m") * float(terms.leg_rate_norm_m_rad))
+        block = np.zeros_like(layout.bin_block(x, j))
+        block[:PERIODIC_STATE_START] = (2.0 * math.pi / float(sol.outputs["omega_rad_s"]),
+                                        preload, k.vented_windage)
+        x = layout.with_bin_block(x, j, block)
+        changed = True
+    if not changed:
+        return sol
+    out = _re_evaluated(nlp, sol, x, site)
+    if len(out.violations()) > len(sol.violations()):
+        return sol
+    return replace(out, objective_value=objective_of(spec, out.x, out.outputs))
+
+
 def settle_flat_directions(nlp, sol: DesignSolution, site) -> DesignSolution:
-    """G, then F_qs, then F_des lowered to the least their rows allow (each a direction along
-    which the optimum is flat): the reported design no longer depends on where IPOPT stopped."""
+    """G, then F_qs, then F_des lowered to the least their rows allow, the cylinder lengths
+    and (periodic) every resting orbit set to canonical values (each a direction along which
+    the optimum is flat): the reported design no longer depends on where IPOPT stopped."""
+    site = Site.of(site)
     sol = tighten_static_force_bound(nlp, tighten_leg_rate_bound(nlp, sol, site), site)
-    return tighten_design_force_bound(nlp, sol, site)
+    sol = tighten_design_force_bound(nlp, sol, site)
+    return settle_resting_orbits(nlp, settle_cylinder_lengths(nlp, sol, site), site)
 
 
 def trim_windage(nlp, sol: DesignSolution, site) -> DesignSolution:

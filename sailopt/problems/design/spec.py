@@ -11,7 +11,7 @@ import casadi as ca
 import numpy as np
 
 from sailopt.physics.platform_symmetry import symmetric_wind_direction_rad
-from sailopt.physics.station import DESIGN_UNITS
+from sailopt.physics.station import DESIGN_UNITS, TiltTerms
 from sailopt.physics.tilt import ModelConstants
 
 from .layout import VariableLayout, periodic_bin_variables
@@ -198,3 +198,16 @@ class DesignSpec:
 def qs_spec(spec: DesignSpec) -> DesignSpec:
     """The quasi-static twin of a spec (same structure otherwise)."""
     return replace(spec, power_model="quasi_static")
+
+
+def tilt_terms_of(outputs: dict, stall_angle_rad: float | None = None) -> TiltTerms:
+    """The numeric tilt terms of a model evaluation (:meth:`DesignNLP.evaluate`'s outputs);
+    ``stall_angle_rad`` overrides the evaluated β_M."""
+    beta_m = outputs["breakdown_angle_rad"] if stall_angle_rad is None else stall_angle_rad
+    return TiltTerms(
+        inertia_kg_m2=outputs["inertia_kg_m2"], stiffness_Nm_rad=outputs["tilt_stiffness_Nm_rad"],
+        damping_Nms_rad=outputs["tilt_damping_Nms_rad"],
+        friction_work_per_rad_J=4.0 * outputs["tilt_friction_Nm"],
+        friction_moment_Nm=outputs["tilt_friction_Nm"], arm_m=outputs["arm_m"],
+        area_m2=outputs["planform_area_m2"], aspect_ratio=outputs["aspect_ratio"],
+        stall_angle_rad=beta_m, leg_rate_norm_m_rad=outputs["leg_rate_norm_m_rad"])

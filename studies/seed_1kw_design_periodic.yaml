@@ -1,23 +1,19 @@
-# yaml-language-server: $schema=../../schemas/design.schema.json
-# NOT A SHIPPED STUDY (issue 15): withdrawn from studies/ until the periodic model holds in the
-# consistent 3-D model. Its orbits still use a free windage over the cycle and the old preload
-# centring, and the design it gave does not hold when re-simulated in 3-D (it stalled at 4-5
-# and 8 m/s and fell over in steady wind from 9 m/s); see README "Verification in the 3-D
-# model". It is kept here as a runnable example of the periodic power model (`sailopt run` it
-# with `--out`); no committed result goes with it, and CI neither runs nor certifies it.
-#
+# yaml-language-server: $schema=../schemas/design.schema.json
 # Design of the seeds' 1 kW station (seed 000 §3.1, seed 001 §3) with the PERIODIC power model:
-# each wind bin's orbit of the tilt dynamics by collocation (free period, windage per interval),
-# started from the quasi-static optimum, whose power curve the report shows alongside. Maximise
-# AEP under a cost budget at a 3–4 m/s site (Rayleigh mean 3.5 m/s), tilt limit β = 10°. Values
-# the papers do not give are marked ASSUMPTION.
+# each wind bin's orbit of the controlled tilt dynamics by collocation (free period), under the
+# same phase-locked windage law and preload the quasi-static model and the 3-D verification use
+# (issue 15), its closed-loop Floquet multiplier bounded by Liouville's formula; started from the
+# quasi-static optimum, whose power curve the report shows alongside. Maximise AEP under a cost
+# budget at a 3–4 m/s site (Rayleigh mean 3.5 m/s), tilt limit β = 10°. `sailopt run` re-simulates
+# the chosen design in the consistent 3-D model (steady bins, IEC NTM and EOG runs); the headline
+# AEP is the 3-D one. Values the papers do not give are marked ASSUMPTION.
 name: seed_1kw_design_periodic
 kind: design
 description: >
-  Sail, mast, platform, springs, PTO and each bin's periodic orbit and windage schedule of two
-  torus sails chosen by IPOPT for the largest AEP within a cost budget; every constraint family
-  named, duals as sensitivities; `sailopt check` re-simulates every orbit and its Floquet
-  multipliers.
+  Sail, mast, platform, springs, PTO and each bin's periodic orbit, windage ceiling and preload
+  of two torus sails chosen by IPOPT for the largest AEP within a cost budget; every constraint
+  family named, duals as sensitivities; `sailopt check` re-simulates every orbit and its Floquet
+  multipliers and re-runs the 3-D verification.
 site:
   air_density_kg_m3: 1.225
   shear: {law: power, exponent: 0.142857, reference_height_m: 10.0}
