@@ -11,6 +11,7 @@ from functools import partial
 
 import numpy as np
 
+from sailopt.physics.station import DESIGN_UNITS
 from sailopt.physics.tilt import breakdown_angle_rad
 
 from . import periodic as dp
@@ -20,6 +21,18 @@ from .orbits import StageRecord, best_orbits
 from .rows import WORK_ROW_J
 from .solution import DesignSolution, settle_flat_directions, trim_windage
 from .spec import DESIGN_NAMES, OBJECTIVE_UNITS, DesignSpec, Site, qs_spec
+from .starts import (
+    DEFAULT_SEED,
+    START_SAMPLINGS,
+    basins_of,
+    perturbed_designs,
+    space_filling_designs,
+    start_schedule,
+)
+
+__all__ = ["SAME_OPTIMUM_REL", "best_over_sail_counts", "initial_guess",
+           "keep_best_start", "periodic_start", "perturbed_designs", "solve_design",
+           "solve_start", "start_designs"]
 
 
 def _soften_to_actuator(nlp: DesignNLP, x: np.ndarray, site: Site, bounds) -> np.ndarray:
@@ -66,7 +79,10 @@ def initial_guess(nlp: DesignNLP, design0: dict, site, bounds, limits=None) -> n
     stiffened until the rest pose is stable, :func:`_stiffen_to_stability`), F_qs, G, F_des from
     the model at the start, and per bin either (quasi-static) β_j at half the admissible
     amplitude, u_j = 1 and the centring preload, or (periodic)
-    :func:`~.periodic.initial_bin_block`. ``design0``: start values by design name (config)."""
+    :func:`~.periodic.initial_bin_block`. ``design0``: start values by design name (config);
+    a space-filling start (:func:`~.starts.space_filling_designs`) also gives each bin's
+    amplitude as a fraction of the admissible one and its windage, which the quasi-static
+    start then takes instead of ½ and 1."""
     spec, layout = nlp.spec, nlp.layout
     site = Site.of(site)
     x = np.zeros(len(layout))
@@ -83,9 +99,10 @@ def initial_guess(nlp: DesignNLP, design0: dict, site, bounds, limits=None) -> n
         "outer_diameter_m", "inner_diameter_m", "section_height_m")),
         spec.constants.crest_position))
     if not spec.periodic:
-        x = layout.with_bin_values(x, "amplitude_rad",
-                                   [0.5 * min(beta_m, spec.tilt_limit_rad)] * spec.n_bins)
-        x = layout.with_bin_values(x, "windage", [1.0] * spec.n_bins)
+        fractions, windage = start_schedule(design0, spec.n_bins)
+        x = layout.with_bin_values(x, "amplitude_rad", [
+            f * min(beta_m, spec.tilt_limit_rad) for f in fractions or [0.5] * spec.n_bins])
+        x = layout.with_bin_values(x, "windage", windage or [1.0] * spec.n_bins)
         _, outs = nlp.evaluate(x, site)
         return layout.with_bin_values(x, "preload_m", outs["preload_target_m"])
     _, outs = nlp.evaluate(x, site)
@@ -118,47 +135,65 @@ def periodic_start(nlp: DesignNLP, qs: DesignSolution, bounds: dict, site) -> np
     return x
 
 
-def perturbed_designs(design0: dict, n_extra: int = 2, relative: float = 0.1,
-                      seed: int = 20261213) -> list[dict]:
-    """``design0`` and ``n_extra`` copies with every value scaled by a factor drawn uniformly
-    in [1 − relative, 1 + relative] (fixed seed, so every run uses the same starts)."""
-    rng = np.random.default_rng(seed)
-    names = sorted(design0)
-    out = [dict(design0)]
-    for _ in range(n_extra):
-        factors = rng.uniform(1.0 - relative, 1.0 + relative, len(names))
-        out.append({n: float(design0[n]) * f for n, f in zip(names, factors, strict=True)})
-    return out
-
-
-def start_designs(design0: dict, n_starts: int) -> list[dict]:
-    """The ``n_starts`` start designs of a multi-start: ``design0`` and n − 1 perturbed ones."""
+def start_designs(design0: dict, n_starts: int, sampling: str = "perturbed",
+                  bounds: dict | None = None, n_bins: int = 0,
+                  seed: int = DEFAULT_SEED) -> list[dict]:
+    """The ``n_starts`` start designs of a multi-start: ``design0`` and n − 1 others, either
+    ``"perturbed"`` (every value scaled by ±10 %, :func:`~.starts.perturbed_designs`) or
+    ``"space_filling"`` (a Sobol sample of the ``bounds`` box and of the ``n_bins`` bins'
+    schedule, :func:`~.starts.space_filling_designs`), both drawn with ``seed``."""
     if isinstance(n_starts, bool) or not isinstance(n_starts, int) or n_starts < 1:
         raise ValueError(f"n_starts must be an integer >= 1, got {n_starts!r}")
-    return perturbed_designs(design0, n_starts - 1)
+    if sampling not in START_SAMPLINGS:
+        raise ValueError(f"sampling must be one of {START_SAMPLINGS}, got {sampling!r}")
+    if sampling == "perturbed":
+        return perturbed_designs(design0, n_starts - 1, seed=seed)
+    if bounds is None:
+        raise ValueError("space-filling starts need the bounds")
+    return space_filling_designs(design0, bounds, n_starts, n_bins, DESIGN_UNITS, seed)
 
 
-def _stage_rows(stages, prefix: str = "") -> list[dict]:
-    return [{"stage": prefix + name, "status": s.return_status, "iterations": s.iterations,
-             "wall_time_s": s.wall_time_s} for name, s in stages]
+def _stage_row(name: str, s) -> dict:
+    return {"stage": name, "status": s.return_status, "iterations": s.iterations,
+            "wall_time_s": s.wall_time_s}
+
+
+class _StageLog(list):
+    """A start's stages as (name, record) pairs; each one appended is also passed, as its row
+    (stage, status, iterations, wall_time_s), to ``on_stage(name, row)`` where one is given."""
+
+    def __init__(self, on_stage: Callable[[str, dict], None] | None = None):
+        super().__init__()
+        self.on_stage = on_stage
+
+    def append(self, item) -> None:
+        super().append(item)
+        if self.on_stage is not None:
+            self.on_stage(item[0], _stage_row(*item))
 
 
 def solve_start(spec: DesignSpec, site, limits: dict, bounds: dict, design: dict,
-                relax_force: float = 10.0) -> DesignSolution:
-    """One start's whole solve (:func:`_solve_one`), its stages in ``stages``."""
-    stages: list = []
+                relax_force: float = 10.0,
+                on_stage: Callable[[str, dict], None] | None = None) -> DesignSolution:
+    """One start's whole solve (:func:`_solve_one`), its stages in ``stages``; ``on_stage``,
+    if given, is called as each stage ends with its name and its row (stage, status,
+    iterations, wall_time_s), e.g. to print progress while a start runs."""
+    stages = _StageLog(on_stage)
     end = _solve_one(spec, Site.of(site), limits, bounds, design, stages, relax_force)
-    return end.with_changes(stages=_stage_rows(stages))
+    return end.with_changes(stages=[_stage_row(name, s) for name, s in stages])
 
 
 SAME_OPTIMUM_REL = 1e-7
 """Ends whose objectives differ by less than this (relative) count as one optimum."""
 
 
-def keep_best_start(spec: DesignSpec, ends: list[DesignSolution]) -> DesignSolution:
+def keep_best_start(spec: DesignSpec, ends: list[DesignSolution],
+                    bounds: dict | None = None) -> DesignSolution:
     """The best converged end of a multi-start ("aep": largest, else smallest; of the ends
     within :data:`SAME_OPTIMUM_REL` of the best, the earliest; the first start when none
-    converged), with every start listed in ``starts`` and every start's stages."""
+    converged), with every start listed in ``starts`` (with its basin,
+    :func:`~.starts.basins_of`: design distances relative to the ``bounds`` box, else to each
+    value's nominal scale) and every start's stages."""
     good = [e for e in ends if e.ok]
     sign = 1.0 if spec.objective == "aep" else -1.0
     final = ends[0]
@@ -173,10 +208,24 @@ def keep_best_start(spec: DesignSpec, ends: list[DesignSolution]) -> DesignSolut
         stages = [dict(row, stage=f"start {k + 1}: {row['stage']}")
                   for k, e in enumerate(ends) for row in e.stages]
     unit = OBJECTIVE_UNITS[spec.objective]
+    basins = basins_of([e.objective_value if e.ok else None for e in ends],
+                       [np.asarray(e.x[:len(DESIGN_NAMES)]) if e.ok else None for e in ends],
+                       _design_spans(spec, bounds), spec.objective == "aep")
     starts = [{"start": k + 1, "status": e.return_status,
                "objective": e.objective_value if e.ok else None, "unit": unit,
-               "kept": e is final} for k, e in enumerate(ends)]
+               "kept": e is final, "basin": b}
+              for k, (e, b) in enumerate(zip(ends, basins, strict=True))]
     return final.with_changes(stages=stages, starts=starts)
+
+
+def _design_spans(spec: DesignSpec, bounds: dict | None) -> list[float]:
+    """Each design value's bound range (its nominal scale where bounds give none or a point)."""
+    scales = spec.layout().scales[:len(DESIGN_NAMES)]
+    out = []
+    for name, scale in zip(DESIGN_NAMES, scales, strict=True):
+        lo, hi = (bounds or {}).get(name, (0.0, 0.0))
+        out.append(float(hi) - float(lo) if float(hi) > float(lo) else float(scale))
+    return out
 
 
 def _solve_one(spec, site, limits, bounds, design0, stages, relax_force) -> DesignSolution:
@@ -270,28 +319,33 @@ def _solve_periodic(spec, site, limits, bounds, design0, stages) -> DesignSoluti
 
 def solve_design(spec: DesignSpec, site, limits: dict, bounds: dict, design0: dict,
                  relax_force: float = 10.0, n_starts: int = 1,
-                 map_starts: Callable[[list[dict]], list[DesignSolution]] | None = None
+                 map_starts: Callable[[list[dict]], list[DesignSolution]] | None = None,
+                 start_sampling: str = "perturbed", seed: int = DEFAULT_SEED
                  ) -> DesignSolution:
-    """The design NLP of ``spec`` solved from ``n_starts`` start designs (:func:`start_designs`),
-    each by :func:`solve_start` (quasi-static: cold, with the relaxed-rating homotopy as
-    fallback; periodic: from the quasi-static optimum), the best end kept
-    (:func:`keep_best_start`). ``map_starts`` (designs → ends, in order) lets a caller solve the
-    starts elsewhere, e.g. on Dask workers; by default they run here, one after another."""
-    designs = start_designs(design0, n_starts)
+    """The design NLP of ``spec`` solved from ``n_starts`` start designs (:func:`start_designs`
+    with ``start_sampling`` and ``seed``), each by :func:`solve_start` (quasi-static: cold, with
+    the relaxed-rating homotopy as fallback; periodic: from the quasi-static optimum), the best
+    end kept (:func:`keep_best_start`). ``map_starts`` (designs → ends, in order) lets a caller
+    solve the starts elsewhere, e.g. on Dask workers; by default they run here, one after
+    another."""
+    designs = start_designs(design0, n_starts, start_sampling, bounds, spec.n_bins, seed)
     if map_starts is None:
         ends = [solve_start(spec, site, limits, bounds, d, relax_force) for d in designs]
     else:
         ends = map_starts(designs)
-    return keep_best_start(spec, ends)
+    return keep_best_start(spec, ends, bounds)
 
 
 def best_over_sail_counts(specs: list[DesignSpec], site, limits, bounds, design0,
-                          n_starts: int = 1, map_starts=None):
+                          n_starts: int = 1, map_starts=None, start_sampling: str = "perturbed",
+                          seed: int = DEFAULT_SEED):
     """Solve each n_sails and keep the best converged one ("aep": largest, else smallest);
-    returns (best or None, every solution). ``n_starts``: start designs per count;
-    ``map_starts(spec, designs)``: where the starts run (:func:`solve_design`)."""
+    returns (best or None, every solution). ``n_starts``, ``start_sampling`` and ``seed``:
+    the start designs per count (:func:`start_designs`); ``map_starts(spec, designs)``: where
+    the starts run (:func:`solve_design`)."""
     sols = [solve_design(s, site, limits, bounds, design0, n_starts=n_starts,
-                         map_starts=None if map_starts is None else partial(map_starts, s))
+                         map_starts=None if map_starts is None else partial(map_starts, s),
+                         start_sampling=start_sampling, seed=seed)
             for s in specs]
     good = [s for s in sols if s.ok]
     if not good:
