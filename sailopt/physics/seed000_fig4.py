@@ -1,9 +1,9 @@
 """Seed 000's Fig. 4 maps and its swing-power claim (Sholanov et al. 2020, IJRER, §3.1).
 
-The reactions of :mod:`sailopt.physics.seed000` (eq. 6 as printed, eqs. 9–11, the consistent
-form) on the figure's grid of wind directions and tilts, projected on the platform's axes; the
-§3.1 "power transmitted by swinging" P = M_R·ω; and the lever (or coefficient) that claim needs.
-Frame and sign conventions as in :mod:`sailopt.physics.seed000`.
+The reactions of :mod:`sailopt.physics.seed000_reactions` (eq. 6 as printed, eqs. 9–11, the
+consistent form) on the figure's grid of wind directions and tilts, projected on the platform's
+axes; the §3.1 "power transmitted by swinging" P = M_R·ω; and the lever (or coefficient) that
+claim needs.  Frame and sign conventions as in :mod:`sailopt.physics.seed000`.
 """
 
 from __future__ import annotations
@@ -19,8 +19,10 @@ from sailopt.physics.seed000 import (
     FIG4_WIND_SPEED_M_S,
     SeedWorkingBody,
     check_working_body,
-    consistent_reactions_unchecked,
     dynamic_force_N,
+)
+from sailopt.physics.seed000_reactions import (
+    consistent_reactions_unchecked,
     printed_reactions_unchecked,
     tangent_reactions_unchecked,
 )

@@ -1,7 +1,8 @@
 """The seeds' working-body models, as printed and in consistent form: one import point.
 
-Seed 000 (Sholanov et al. 2020, IJRER) §3.1 eqs. 2–11 live in :mod:`sailopt.physics.seed000`,
-its Fig. 4 and swing-power claim in :mod:`sailopt.physics.seed000_fig4`; seed 001 (Sholanov et
+Seed 000 (Sholanov et al. 2020, IJRER) §3.1 eqs. 2–11 live in :mod:`sailopt.physics.seed000`
+(the reactions, eqs. 6 and 8–11, in :mod:`sailopt.physics.seed000_reactions`), its Fig. 4 and
+swing-power claim in :mod:`sailopt.physics.seed000_fig4`; seed 001 (Sholanov et
 al. 2018, EAI Energy Web) §4 eqs. 3–9 and the cyclogram in :mod:`sailopt.physics.seed001`.
 Their module docstrings list the frame, the sign conventions and every place where the printed
 equations disagree with themselves or with physics.
@@ -23,16 +24,11 @@ from sailopt.physics.seed000 import (
     SeedWorkingBody,
     consistent_D,
     consistent_F,
-    consistent_reactions,
     consistent_state_derivative,
     dynamic_force_N,
     rod_and_tip_mass_properties,
     seed000_D,
     seed000_F,
-    seed000_operating_point,
-    seed000_reaction_jacobian,
-    seed000_reactions,
-    seed000_reactions_tangent,
     seed000_state_derivative,
 )
 from sailopt.physics.seed000_fig4 import (
@@ -43,6 +39,13 @@ from sailopt.physics.seed000_fig4 import (
     seed000_fig4_grid,
     seed000_fig4_maps,
     seed000_swing_power_W,
+)
+from sailopt.physics.seed000_reactions import (
+    consistent_reactions,
+    seed000_operating_point,
+    seed000_reaction_jacobian,
+    seed000_reactions,
+    seed000_reactions_tangent,
 )
 from sailopt.physics.seed001 import (
     CyclogramResult,
