@@ -53,8 +53,8 @@ def pareto_png(result: dict, tables: dict | None = None) -> bytes:
             lw=0.8, zorder=3)
     ax.set_xlabel("cost proxy (cost units)")
     ax.set_ylabel("annual energy production (kWh)")
-    ax.set_title(f"ε-constraint front: {len(front)} budgets, {len(groups)} distinct designs, "
-                 f"{result['kpis']['total_iterations']} IPOPT iterations", fontsize=9)
+    ax.set_title(f"ε-constraint front: {len(front)} budgets, {len(groups)} distinct designs",
+                 fontsize=9)
     ax.legend(fontsize=7, loc="upper left")
     return png_bytes(fig)
 

@@ -105,8 +105,6 @@ class FrontEntry:
     aep_J: float | None
     cost: float | None
     peak_leg_force_N: float | None
-    iterations: int
-    warm: bool
 
     @classmethod
     def from_record(cls, record: dict) -> FrontEntry:
@@ -273,8 +271,8 @@ def _check_pareto(result: dict) -> list[Check]:
 
     front = [FrontEntry.from_record(p) for p in result["front"]]
     pts = [FrontPoint(p.epsilon, p.n_sails, p.status, p.return_status, p.aep_J or 0.0,
-                      p.cost or 0.0, p.peak_leg_force_N or 0.0, p.iterations, p.warm, [], [], [],
-                      {}) for p in front]
+                      p.cost or 0.0, p.peak_leg_force_N or 0.0, 0, False, [], [], [], {})
+           for p in front]
     labels = mark_front(pts)
     checks = [Check("dominance labels recomputed", float(sum(a != p.label for a, p in
                                                             zip(labels, front, strict=True))),
@@ -369,6 +367,9 @@ def _certify_kind(d: Path, result: dict, study, kind: str,
         return checks
     checks += compare_bundle(fresh.bundle, result, d, skip=_skipped(kind),
                              skip_tables=_skipped_tables(kind))
+    n_points = len(study.pareto.values()) * len(set(study.n_sails)) if kind == "pareto" \
+        else None
+    checks += provenance_checks(result, n_points)
     status = str(result.get("solver", {}).get("status", ""))
     checks.append(Check("solver status", 0.0, None, "-",
                         status in ("success", "Solve_Succeeded", "Solved_To_Acceptable_Level")
@@ -451,6 +452,77 @@ def _log_checks(d: Path, log: dict) -> list[Check]:
     checks.append(Check(f"NOT CERTIFIED: {LOG_FOLDER}/ ({', '.join(sorted(want))}: the search "
                         "log, not recomputable; no figure of the result is computed from it)",
                         0.0, None, "-", True, "README: The certificate"))
+    return checks
+
+
+RUN_NOTES = {"pareto": ("pareto_points_reused",),
+             "control": ("sweep_points_computed", "sweep_points_reused")}
+"""The counts a kind's run adds to result.json's ``run`` block (:attr:`.outcome.StudyOutcome.
+run_notes`)."""
+_VERSION = re.compile(r"\d+(\.\d+)*([.+\-]?[0-9A-Za-z.+\-]*)?")
+_TEXT = re.compile(r"[0-9A-Za-z_.\-]{0,40}")
+
+
+def provenance_checks(result: dict, n_points: int | None = None) -> list[Check]:
+    """result.json's ``run`` (when the run finished, how long it took, on what machine, what it
+    reused) and ``versions`` (the software that wrote the result) are provenance, not figures of
+    the result: no check can recompute them (a re-run is another run), so they are not
+    certified, and the certificate says so in one line. What can be checked is that they are
+    well-formed: exactly the keys the writer writes (:func:`.results.run_info`, the kind's
+    :data:`RUN_NOTES`, :func:`.results.versions`), a finished time in ISO 8601, a finite
+    non-negative wall time, version strings that read as versions, short plain machine names,
+    counts that are integers (a Pareto run reuses at most its ``n_points`` points); anything else
+    fails, named."""
+    import datetime
+
+    from .results import versions
+
+    kind = result.get("kind")
+    bad: list[str] = []
+    run = result.get("run")
+    if not isinstance(run, dict):
+        bad.append("run: missing or not a mapping")
+    else:
+        notes = RUN_NOTES.get(kind, ())
+        want = {"finished_utc", "wall_time_s", "machine", "system", *notes}
+        bad += [f"run.{k}: missing" for k in sorted(want - set(run))]
+        bad += [f"run.{k}: not a field sailopt writes" for k in sorted(set(run) - want)]
+        try:
+            datetime.datetime.fromisoformat(run.get("finished_utc"))
+        except (TypeError, ValueError):
+            if "finished_utc" in run:
+                bad.append("run.finished_utc: not an ISO 8601 time")
+        wall = run.get("wall_time_s")
+        if "wall_time_s" in run and (isinstance(wall, bool) or not isinstance(wall, int | float)
+                                     or not math.isfinite(wall) or wall < 0):
+            bad.append("run.wall_time_s: not a finite non-negative number")
+        for k in ("machine", "system"):
+            if k in run and not (isinstance(run[k], str) and _TEXT.fullmatch(run[k])):
+                bad.append(f"run.{k}: not a short plain name")
+        for k in notes:
+            v = run.get(k)
+            if k in run and (isinstance(v, bool) or not isinstance(v, int) or v < 0
+                             or (n_points is not None and v > n_points)):
+                bad.append(f"run.{k}: not a count of this result's points")
+    ver = result.get("versions")
+    if not isinstance(ver, dict):
+        bad.append("versions: missing or not a mapping")
+    else:
+        want = set(versions())
+        bad += [f"versions.{k}: missing" for k in sorted(want - set(ver))]
+        bad += [f"versions.{k}: not a field sailopt writes" for k in sorted(set(ver) - want)]
+        for k in sorted(want & set(ver)):
+            v = ver[k]
+            ok = isinstance(v, str) and (_VERSION.fullmatch(v) if k in (
+                "sailopt", "casadi", "numpy", "python") else _TEXT.fullmatch(v))
+            if not ok:
+                bad.append(f"versions.{k}: {str(v)[:20]!r} does not read as a version")
+    checks = [_fail(f"provenance: {b}") for b in bad[:12]]
+    checks.append(Check("run and versions well-formed (provenance)", float(len(bad)), 0.0,
+                        "differences", not bad))
+    checks.append(Check("NOT CERTIFIED: run, versions (provenance: when, how long, on what "
+                        "machine and by which software the result was written; checked "
+                        "well-formed only)", 0.0, None, "-", True, "README: The certificate"))
     return checks
 
 

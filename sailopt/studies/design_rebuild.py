@@ -4,12 +4,14 @@ period, preload, the windage law's ceiling, node states), evaluated with the stu
 model. Every figure of the result is then rebuilt from this solution by the very code
 ``sailopt run`` uses (:func:`.design.design_outcome`).
 
-What is not a function of the design is a solver record: IPOPT's status and stages, the
-starts, the other sail counts' ends and (periodic) the homotopy's quasi-static first stage; they
-are carried over and checked against each other and the recomputed objective
-(:func:`solver_records`). The iteration history and the wall times are the search log
-(``log/``), which the certificate names as not certified. The sensitivities are certified as multipliers
-of the stored design by the KKT conditions, with no re-solve (:func:`.duals.kkt_certificate`)."""
+What is not a function of the design is a record of the search: every start's end, every sail
+count's end, every stage's iterations and wall time, IPOPT's history. None of it is in
+result.json or the certified CSVs: it is the search log (``log/``), which the certificate reads
+no number from and names as not certified. result.json keeps the kept solve's IPOPT status
+(carried over and checked: a success for a feasible result, :func:`solver_records`; the
+certificate's KKT re-solve shows the design is an optimum) and (periodic) the homotopy's
+quasi-static first stage (carried over). The sensitivities are certified as multipliers of the
+stored design by the KKT conditions, with no re-solve (:func:`.duals.kkt_certificate`)."""
 
 from __future__ import annotations
 
@@ -20,16 +22,18 @@ import numpy as np
 from ..config.studies import DesignStudy
 from ..physics.station import Design
 from ..problems import design as dn
-from ..problems.design.strategy import SAME_OPTIMUM_REL
 from .design import model_constants, problem_inputs
 
 OBJECTIVE_UNIT = dn.OBJECTIVE_UNITS
 
-SOLVER_RECORDS = ("solver", "starts", "sensitivities")
-"""Top-level keys of a design result that are solver records (not recomputed; see README)."""
+SOLVER_RECORDS = ("sensitivities",)
+"""Top-level keys of a design result not compared with the rebuilt bundle: the sensitivities,
+certified instead as multipliers of the stored design (:func:`.duals.kkt_certificate`; within
+their non-uniqueness a change is not a tamper). The search's records (starts, stages,
+iterations, the other sail counts' ends) are in ``log/``, not in result.json."""
 SOLVER_TABLES: tuple[str, ...] = ()
-"""Tables of a design result that are solver records: none since the iteration history and
-the stage wall times moved to the search log (``log/``, not certified)."""
+"""Certified tables of a design result not compared: none (the search's tables are in
+``log/``, not certified)."""
 
 
 class RebuildError(ValueError):
@@ -111,28 +115,23 @@ def evaluated(spec, inputs, x, *, status: str, return_status: str) -> dn.DesignS
 
 
 def rebuilt_solution(study: DesignStudy, result: dict):
-    """(spec, the kept solution, every sail count's solution) rebuilt from result.json: the
-    kept one evaluated at the stored design, the solver records carried over."""
+    """(spec, inputs, the kept solution, [it]) rebuilt from result.json: the kept solution
+    evaluated at the stored design, its IPOPT status carried over. The search's records (stages,
+    starts, the other sail counts' ends) are not in result.json: the rebuilt solution has none,
+    so the rebuilt bundle's log/ holds the log's files with no rows (the certificate compares
+    only their names)."""
     spec, inputs, x = rebuilt_x(study, result)
     solver = result["solver"]
-    rs = str(solver["status"])
+    rs = solver["status"]
+    if not isinstance(rs, str):
+        raise RebuildError("solver.status is not a string")
     sol = evaluated(spec, inputs, x, status=dn.status_of(rs), return_status=rs)
-    stages = [dict(st) | {"wall_time_s": 0.0} for st in solver["stages"]]
-    sol = sol.with_changes(stages=stages, starts=list(result.get("starts", [])),
-                           iterations=int(solver["iterations"]))
     if spec.periodic:
         qs = result["quasi_static"]
         sol = sol.with_changes(quasi_static=sol.with_changes(
             return_status=qs["status"], outputs={"aep_J": _f(qs["aep_J"], "quasi_static.aep_J"),
                                                  "power_W": np.array(qs["power_per_bin_W"])}))
-    sols = []
-    for n, rec in sorted(result["kpis"]["by_n_sails"].items(), key=lambda t: int(t[0])):
-        if int(n) == spec.n_sails:
-            sols.append(sol)
-        else:
-            sols.append(sol.with_changes(n_sails=int(n), return_status=rec["status"],
-                                         objective_value=rec["objective"], stages=[]))
-    return spec, inputs, sol, sols
+    return spec, inputs, sol, [sol]
 
 
 def kkt_resolve(spec, inputs, sol: dn.DesignSolution) -> dn.DesignSolution:
@@ -141,76 +140,19 @@ def kkt_resolve(spec, inputs, sol: dn.DesignSolution) -> dn.DesignSolution:
     return dn.design_nlp(spec).solve(inputs.site, inputs.limits, inputs.bounds, sol.x)
 
 
-def _stage_start(stage: str) -> int | None:
-    """The start a stage row belongs to ("start k: …"), None for a single-start solve."""
-    head = stage.split(":", 1)[0]
-    return int(head[6:]) if head.startswith("start ") and head[6:].isdigit() else None
-
-
 def solver_records(d, result: dict, spec, sol) -> list:
-    """The solver records of a design result (records of the search, not figures of the
-    design: they cannot be recomputed without re-running it, README "Reproducibility") checked
-    against each other and against what the certificate recomputes: the iteration total is the
-    sum over the stages; ``solver.status`` is the kept start's last stage's, and success for a
-    feasible result; every start's status is its last stage's, with an objective exactly when
-    it succeeded; the kept start is the one the multi-start rule keeps and its objective is the
-    recomputed objective; the kept sail count is the best converged one. ``log/`` (the
-    iteration history and the stage wall times) is the search log: not read here, named as not
-    certified by the certificate."""
-    from .recompute import REL_TOL, Check, _close
+    """The kept solve's IPOPT status, a record of the search carried over: a success exactly
+    when the result is feasible and the design converged (the certificate's KKT re-solve shows
+    the stored design is an optimum of the current model). Every other record of the search
+    (starts, stages, iterations, wall times, the other sail counts' ends, IPOPT's history) is
+    in ``log/``: not read here, named as not certified by the certificate."""
+    from .recompute import Check
 
-    solver, starts = result["solver"], result.get("starts", [])
-    stages = solver["stages"]
+    status = result["solver"]["status"]
     bad: list[str] = []
-    its = sum(int(st["iterations"]) for st in stages)
-    if solver["iterations"] != its:
-        bad.append(f"solver.iterations {solver['iterations']} is not the sum over its stages "
-                   f"({its})")
-    feasible = result.get("status") == "feasible"
-    if feasible and solver["status"] not in dn.SUCCESS:
-        bad.append(f"solver.status {solver['status']!r} for a feasible result")
-    kept = [s for s in starts if s.get("kept") is True]
-    if len(kept) != 1:
-        bad.append(f"starts: {len(kept)} kept starts")
-    last: dict[int | None, dict] = {}
-    for st in stages:
-        last[_stage_start(str(st["stage"]))] = st
-    multi = len(starts) > 1
-    for s in starts:
-        end = last.get(s["start"] if multi else None)
-        if end is None:
-            bad.append(f"starts: start {s['start']} has no stage in solver.stages")
-            continue
-        if s["status"] != end["status"]:
-            bad.append(f"starts: start {s['start']} status {s['status']!r}, its last stage "
-                       f"{end['status']!r}")
-        if (s["status"] in dn.SUCCESS) != (s["objective"] is not None):
-            bad.append(f"starts: start {s['start']} objective {s['objective']!r} with status "
-                       f"{s['status']!r}")
-    good = [s for s in starts if s["status"] in dn.SUCCESS and s["objective"] is not None]
-    if kept and good:
-        sign = 1.0 if spec.objective == "aep" else -1.0
-        top = max(sign * s["objective"] for s in good)
-        rule = next(s for s in good if sign * s["objective"] >= top - SAME_OPTIMUM_REL * abs(top))
-        if rule["start"] != kept[0]["start"]:
-            bad.append(f"starts: start {kept[0]['start']} kept, the multi-start rule keeps "
-                       f"start {rule['start']}")
-        if not _close(float(kept[0]["objective"]), sol.objective_value):
-            bad.append(f"starts: kept objective {kept[0]['objective']!r}, recomputed "
-                       f"{sol.objective_value!r}")
-        end = last.get(kept[0]["start"] if multi else None)
-        if end is not None and end["status"] != solver["status"]:
-            bad.append(f"solver.status {solver['status']!r}, the kept start's last stage "
-                       f"{end['status']!r}")
-    by_n = result["kpis"]["by_n_sails"]
-    conv = [(v["objective"], int(n)) for n, v in by_n.items() if v["status"] in dn.SUCCESS]
-    if conv and sol.ok:
-        best = (max if spec.objective == "aep" else min)(conv)[1]
-        if best != spec.n_sails:
-            bad.append(f"kpis.by_n_sails: {best} sails is better than the kept {spec.n_sails}")
-    checks = [Check(f"solver record: {b}", 0.0, None, "-", False) for b in bad[:12]]
-    checks.append(Check("solver records consistent with each other and with the recomputed "
-                        "objective", float(len(bad)), 0.0, "differences", not bad,
-                        f"relative tolerance {REL_TOL:g}"))
+    if (result.get("status") == "feasible") and status not in dn.SUCCESS:
+        bad.append(f"solver.status {status!r} for a feasible result")
+    checks = [Check(f"solver record: {b}", 0.0, None, "-", False) for b in bad]
+    checks.append(Check("solver status consistent with the result's status", float(len(bad)),
+                        0.0, "differences", not bad))
     return checks
-

@@ -183,11 +183,10 @@ def pareto_outcome(study: ParetoStudy, chains: dict[int, list[FrontPoint]],
     iterations = sum(p.iterations for pts in chains.values() for p in pts)
     chosen = _choose(front, labels)
     rows = [[p.epsilon, p.n_sails, lab, p.status, p.return_status, p.aep_J / _KWH_J, p.cost,
-             p.peak_leg_force_N, p.iterations, p.warm,
-             *[p.design[k] for k in sorted(p.design)]] for p, lab in zip(front, labels,
-                                                                         strict=True)]
-    all_rows = [[p.epsilon, n, p.status, p.return_status, p.aep_J / _KWH_J, p.cost,
-                 p.iterations, p.warm] for n, pts in chains.items() for p in pts]
+             p.peak_leg_force_N, *[p.design[k] for k in sorted(p.design)]]
+            for p, lab in zip(front, labels, strict=True)]
+    all_rows = [[p.epsilon, n, p.status, p.return_status, p.aep_J / _KWH_J, p.cost]
+                for n, pts in chains.items() for p in pts]
     n_failed = labels.count("failed")
     n_pareto = labels.count("pareto")
     failures = []
@@ -218,28 +217,31 @@ def pareto_outcome(study: ParetoStudy, chains: dict[int, list[FrontPoint]],
                    "chosen": front[chosen].design if chosen is not None else None},
         "kpis": {"n_points": len(front), "n_pareto": n_pareto,
                  "n_dominated": labels.count("dominated"), "n_failed": n_failed,
-                 "total_iterations": iterations,
                  "chosen_aep_kWh": front[chosen].aep_J / _KWH_J if chosen is not None else None,
                  "chosen_cost": front[chosen].cost if chosen is not None else None},
         # a failed point keeps its place on the front but no figures: its iterate is not a result
         "front": [{"epsilon": p.epsilon, "n_sails": p.n_sails, "label": lab, "status": p.status,
                    "return_status": p.return_status,
                    "aep_J": p.aep_J if p.ok else None, "cost": p.cost if p.ok else None,
-                   "peak_leg_force_N": p.peak_leg_force_N if p.ok else None,
-                   "iterations": p.iterations, "warm": p.warm}
+                   "peak_leg_force_N": p.peak_leg_force_N if p.ok else None}
                   for p, lab in zip(front, labels, strict=True)],
         "constraints": [], "audit": audit,
         "solver": {"status": "success" if not n_failed else "not converged at some points",
                    "name": "ipopt, ε-constraint chain", "warm_start": study.pareto.warm_start,
-                   "total_iterations": iterations},
+                   "note": "every solve's iterations and whether its warm start held are in "
+                           "log/solves.csv (the search log, not certified)"},
         "versions": versions(), "full_model_at_rest": rest, "flags": flags}
     b_header = ["epsilon", "n_sails", "label", "status", "return_status", "aep_kWh", "cost",
-                "peak_leg_force_N", "iterations", "warm",
-                *sorted(front[0].design)]
+                "peak_leg_force_N", *sorted(front[0].design)]
     bundle = ResultBundle(result=result)
     bundle.add_table("front", b_header, rows)
     bundle.add_table("all_solves", ["epsilon", "n_sails", "status", "return_status", "aep_kWh",
-                                    "cost", "iterations", "warm"], all_rows)
+                                    "cost"], all_rows)
+    # the search log (log/, not certified: README "The certificate"): how each point was
+    # reached, which no check can recompute without re-running the chain
+    bundle.add_log("solves", ["epsilon", "n_sails", "status", "iterations", "warm"],
+                   [[p.epsilon, n, p.status, p.iterations, p.warm]
+                    for n, pts in chains.items() for p in pts])
     text = "\n".join([
         f"pareto study '{study.name}': {len(front)} points ({n_pareto} Pareto, "
         f"{labels.count('dominated')} dominated, {n_failed} failed), {iterations} IPOPT "

@@ -1,9 +1,10 @@
 """`sailopt check` on a design result's duals and solver records (issue 16, item 2): the
 sensitivities are certified as multipliers of the stored design (KKT stationarity solved with
-the signs each side requires, no re-solve), and the solver records (solver block, starts) are
-checked against each other and against the recomputed objective, so a hand edit of any of them
-fails; the search log (log/: iteration history, wall times) is outside the certified set and
-named as not certified."""
+the signs each side requires, no re-solve); the search log (log/: every start's and every sail
+count's end, every stage's iterations and wall time, IPOPT's history) is outside the certified
+set and named as not certified, and any of it put back into result.json fails; the kept
+solve's status is a success for a feasible result; run and versions are provenance, checked
+well-formed and named as not certified."""
 
 import json
 from pathlib import Path
@@ -39,7 +40,7 @@ def test_genuine_design_passes_with_kkt_and_records(design_dir, tmp_path, capsys
     assert rc == 0, [ln for ln in out.splitlines() if "FAIL" in ln]
     assert "ok   KKT point without a re-solve" in out
     assert "ok   recorded sensitivities are multipliers" in out
-    assert "ok   solver records consistent" in out
+    assert "ok   solver status consistent" in out
 
 
 def test_a_determined_sensitivity_edited_by_one_percent_fails(design_dir, tmp_path, capsys):
@@ -89,9 +90,20 @@ def test_the_search_log_is_named_not_certified_and_outside_the_certified_set(des
     rows[1] = ",".join([*rows[1].split(",")[:-1], "123.0"])
     stats.write_text("\n".join(rows) + "\n")
     rc, out = _check(d, capsys)
+    starts = d / "log" / "starts.csv"  # a non-kept start's objective, edited
+    rows = starts.read_text().splitlines()
+    k = next(i for i, r in enumerate(rows) if r.endswith(",False") and ",J," in r)
+    cells = rows[k].split(",")
+    cells[3] = str(2.0 * float(cells[3]))
+    rows[k] = ",".join(cells)
+    starts.write_text("\n".join(rows) + "\n")
+    rc, out = _check(d, capsys)
     assert rc == 0, [ln for ln in out.splitlines() if "FAIL" in ln]
-    assert "ok   NOT CERTIFIED: log/ (convergence.csv, solver_stats.csv" in out
+    assert "ok   NOT CERTIFIED: log/ (by_n_sails.csv, convergence.csv" in out
     assert "convergence.csv" not in (d / "report.md").read_text()
+    result = json.loads((d / "result.json").read_text())
+    assert "starts" not in result and "by_n_sails" not in result["kpis"]
+    assert set(result["solver"]) == {"name", "status", "note"}
 
     (d / "log" / "extra.csv").write_text("a\n1\n")
     rc, out = _check(d, capsys)
@@ -106,21 +118,38 @@ def test_the_search_log_is_named_not_certified_and_outside_the_certified_set(des
 
 
 @pytest.mark.parametrize("edit, text", [
-    (lambda r: r["solver"].__setitem__("iterations", r["solver"]["iterations"] + 1),
-     "solver.iterations"),
-    (lambda r: r["solver"]["stages"][0].__setitem__("status", "Maximum_Iterations_Exceeded"),
-     "starts: start 1 status"),
-    (lambda r: [s.__setitem__("objective", s["objective"] * 1.01) for s in r["starts"]
-                if s["kept"]], "starts: kept objective"),
-    (lambda r: [s.__setitem__("kept", not s["kept"]) for s in r["starts"][:2]],
-     "starts:"),
+    # a record of the search put back into result.json is not a figure the certificate
+    # recomputes: it fails as one the result does not have
+    (lambda r: r["solver"].__setitem__("iterations", 123), "solver.iterations: recorded, but"),
+    (lambda r: r.__setitem__("starts", [{"start": 1, "status": "Solve_Succeeded",
+                                         "objective": 1.0, "unit": "J", "kept": True}]),
+     "starts: recorded, but"),
+    (lambda r: r["kpis"].__setitem__("by_n_sails", {"1": {"status": "Solve_Succeeded",
+                                                         "objective": 1.0}}),
+     "kpis.by_n_sails: recorded, but"),
+    (lambda r: r["solver"].__setitem__("status", "Maximum_Iterations_Exceeded"),
+     "solver record: solver.status 'Maximum_Iterations_Exceeded' for a feasible result"),
+    # provenance: not certified, but it must be what the writer writes
+    (lambda r: r["run"].__setitem__("wall_time_s", -1.0), "provenance: run.wall_time_s"),
+    (lambda r: r["run"].__setitem__("by_hand", True), "provenance: run.by_hand"),
+    (lambda r: r["versions"].__setitem__("sailopt", "any text"), "provenance: versions.sailopt"),
+    (lambda r: r.pop("versions"), "provenance: versions: missing"),
 ])
-def test_solver_record_edits_fail(design_dir, tmp_path, capsys, edit, text):
+def test_search_records_and_provenance_edits_fail(design_dir, tmp_path, capsys, edit, text):
     d = _copy(design_dir, tmp_path)
     _edit(d, edit)
     rc, out = _check(d, capsys)
-    assert rc == 1 and f"FAIL solver record: {text}" in out, [
-        ln for ln in out.splitlines() if "FAIL" in ln]
+    assert rc == 1 and f"FAIL {text}" in out, [ln for ln in out.splitlines() if "FAIL" in ln]
+
+
+def test_provenance_is_named_not_certified(design_dir, tmp_path, capsys):
+    """run and versions cannot be recomputed (a re-run is another run): checked well-formed,
+    named as not certified, and an edit that keeps them well-formed is not a failure."""
+    d = _copy(design_dir, tmp_path)
+    _edit(d, lambda r: r["run"].__setitem__("wall_time_s", 1.5))
+    rc, out = _check(d, capsys)
+    assert rc == 0, [ln for ln in out.splitlines() if "FAIL" in ln]
+    assert "ok   NOT CERTIFIED: run, versions (provenance" in out
 
 
 @pytest.fixture(scope="module")

@@ -428,7 +428,10 @@ def test_starts_on_dask_workers_give_the_serial_result(tmp_path):
     a, b = (json.loads((d / "result.json").read_text()) for d in (serial, dask))
     for r in (a, b):
         r.pop("run")
-    assert a == b and len(a["starts"]) == 3
+    assert a == b and "starts" not in a  # every start's end is the search log's
+    assert (serial / "log" / "starts.csv").read_text() == (dask / "log" / "starts.csv").read_text()
+    n_rows = len((serial / "log" / "starts.csv").read_text().splitlines()) - 1
+    assert n_rows == 3 * len(set(a["study"]["n_sails"]))
     assert len(list((dask / "points").glob("design-start-*.json"))) == 3
 
 

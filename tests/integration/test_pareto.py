@@ -63,7 +63,14 @@ def test_warm_start_takes_fewer_iterations_than_cold(warm_run, tmp_path):
     out = tmp_path / "cold"
     assert main(["run", str(_small(tmp_path, warm=False)), "--out", str(out), "--quiet"]) == 0
     cold = json.loads((out / "result.json").read_text())
-    assert warm["kpis"]["total_iterations"] < cold["kpis"]["total_iterations"]
+    # iterations are the search log's (log/solves.csv, not certified), not result.json's
+    def iterations(folder):
+        lines = (folder / "log" / "solves.csv").read_text().splitlines()
+        col = lines[0].split(",").index("iterations")
+        return sum(int(ln.split(",")[col]) for ln in lines[1:])
+
+    assert "total_iterations" not in warm["kpis"]
+    assert iterations(warm_run[1]) < iterations(out)
     # the NLP is not convex: warm and cold starts may end in different local optima; the warm
     # chain, started from its neighbour's optimum, is never worse than a cold solve by more than
     # 2 % (measured with the harmonic-cycle model: one cold point ends at 80 MJ where the warm
