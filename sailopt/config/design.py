@@ -178,7 +178,7 @@ class PeriodicModelConfig(Strict):
     def _moved(cls, data):
         if isinstance(data, dict) and "n_starts" in data:
             raise ValueError("n_starts moved out of periodic: set the study's top-level n_starts "
-                             "(1 to 8), which now applies to both power models")
+                             "(1 to 8 perturbed starts), which now applies to both power models")
         return data
 
     @model_validator(mode="after")
@@ -209,13 +209,22 @@ class DesignStudyFields(Strict):
     design): "full" a settled steady run per bin and the IEC NTM and EOG runs; "steady" the
     steady runs only; "none" not run — the result then says it is not verified in 3-D and
     ``sailopt check`` fails it. A design holds only where it holds in 3-D."""
-    n_starts: Annotated[int, Field(ge=1, le=8)] = 1
-    """Start designs per NLP: the study's start and ``n_starts − 1`` designs with every value
-    scaled by a factor in [0.9, 1.1] (fixed seed). From each the whole solve runs (quasi-static:
-    the NLP with its relaxed-rating fallback; periodic: the homotopy); the best converged optimum
-    is kept and every start's end reported (the NLPs are non-convex: their optima are local). In
-    a ``pareto`` study it applies to the cold solves (the chain's first point, failed warm
-    ones)."""
+    n_starts: Annotated[int, Field(ge=1, le=64)] = 1
+    """Start designs per NLP: the study's start and ``n_starts − 1`` others drawn as
+    ``start_sampling`` says (at most 8 perturbed ones, 64 space-filling ones). From each the
+    whole solve runs (quasi-static: the NLP with its relaxed-rating fallback; periodic: the
+    homotopy); the best converged optimum is kept and every start's end reported with its basin
+    (the NLPs are non-convex: their optima are local). In a ``pareto`` study it applies to the
+    cold solves (the chain's first point, failed warm ones)."""
+    start_sampling: Literal["perturbed", "space_filling"] = "perturbed"
+    """How the extra starts are drawn: "perturbed" every value of ``start`` scaled by a factor
+    in [0.9, 1.1]; "space_filling" a scrambled Sobol sample over the whole ``bounds`` box of
+    the design values (uniform in log for forces, stiffness, damping), each drawn a torus
+    (d ≤ 0.8 D, h ≤ 0.9 of the radial chord), and of each bin's start amplitude (0.1 to 0.9 of
+    the admissible one) and windage (quasi-static model). Both use ``start_seed``: the same
+    starts on every run and machine. A ``pareto`` study uses "perturbed"."""
+    start_seed: Annotated[int, Field(ge=0, le=2**32 - 1)] = 20261213
+    """Seed of the extra starts' draw (``start_sampling``)."""
     bins: WindBins = WindBins()
     bounds: DesignBounds = DesignBounds()
     start: DesignStart = DesignStart()
@@ -223,11 +232,22 @@ class DesignStudyFields(Strict):
     model: DesignModelConfig = DesignModelConfig()
 
     @model_validator(mode="after")
+    def _sampling(self):
+        if self.start_sampling == "perturbed" and self.n_starts > 8:
+            raise ValueError(f"n_starts ({self.n_starts}): at most 8 perturbed starts; "
+                             "start_sampling: space_filling allows up to 64")
+        if self.start_sampling != "perturbed" and self.kind != "design":
+            raise ValueError(f"start_sampling: {self.start_sampling} applies to design studies; "
+                             f"a {self.kind} study's cold solves use perturbed starts")
+        return self
+
+    @model_validator(mode="after")
     def _starts_are_tori(self):
         # the extra starts scale every value by a factor in [0.9, 1.1]: d·1.1 < D·0.9 keeps
-        # every one of them a torus
+        # every one of them a torus (space-filling starts are drawn tori)
         s = self.start
-        if self.n_starts > 1 and s.inner_diameter_m * 1.1 >= s.outer_diameter_m * 0.9:
+        if (self.n_starts > 1 and self.start_sampling == "perturbed"
+                and s.inner_diameter_m * 1.1 >= s.outer_diameter_m * 0.9):
             raise ValueError(
                 f"start.inner_diameter_m ({s.inner_diameter_m:g} m) must be below 0.818 × "
                 f"start.outer_diameter_m ({s.outer_diameter_m:g} m) when n_starts > 1: the "

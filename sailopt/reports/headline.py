@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 import re
 
+from ..problems.design.starts import basin_summary
 from .front import front_groups
 
 KWH_J = 3.6e6
@@ -177,11 +178,41 @@ def _design_headline(result: dict) -> list[tuple[str, str, str]]:
             rows.append(("rated power", f"{_num(rated, ',.4g')} W", "largest bin power"))
             rows.append(("capacity factor", _num(aep / (rated * HOURS_PER_YEAR * 3600.0), ".3f"),
                          "AEP / (rated power · 8760 h)"))
+    rows += _basin_rows(result)
     rows += [("cost proxy", _num(k.get("cost_proxy")), "cost units"),
              ("sails", _fmt(_q(result, "design", "n_sails", "value")), ""),
              ("peak leg force", f"{_num(k.get('peak_leg_force_N'), ',.4g')} N", "design force"),
              ("moving mass", f"{_num(k.get('moving_mass_kg'), ',.4g')} kg", "")]
     return rows
+
+
+def _basin_rows(result: dict) -> list[tuple[str, str, str]]:
+    """How confident the multi-start's answer is: how many starts reached the best basin, the
+    best and second-best basins' objectives and how many failed (none without a record)."""
+    starts = result.get("starts")
+    if not isinstance(starts, list) or len(starts) < 2 or not all(
+            isinstance(st, dict) and "basin" in st for st in starts):
+        return []  # one start, or a result written before the basins were recorded
+    b = basin_summary(starts)
+    if not b["best"]:
+        return []
+
+    def objective(rec):
+        value = rec.get("objective")
+        if rec.get("unit") == "J" and isinstance(value, (int, float)):
+            return f"{_num(value / KWH_J, ',.6g')} kWh"
+        return f"{_fmt(value)} {rec.get('unit', '')}".strip()
+
+    best, second = b["best"], b.get("second_best")
+    detail = [f"best basin {objective(best)}"]
+    if second:
+        detail.append(f"second {objective(second)} ({second.get('n_starts', '?')} starts)")
+    failed = b.get("failed") or []
+    if failed:
+        statuses = sorted({str(f.get("status")) for f in failed})
+        detail.append(f"{len(failed)} failed ({', '.join(statuses)})")
+    return [("starts", f"{best.get('n_starts', '?')} of {b.get('n_starts', '?')} reached the "
+             "best basin", "; ".join(detail))]
 
 
 def _pareto_headline(result: dict) -> list[tuple[str, str, str]]:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+from ..problems.design.starts import basin_summary
 from .front import front_groups
 from .headline import HOURS_PER_YEAR, KWH_J, _fmt, _num, design_table
 
@@ -175,11 +176,17 @@ def _sections(result: dict, tables: dict | None = None):
                 return _num(st["objective"] / KWH_J, ".6g"), "kWh"
             return _fmt(st.get("objective")), st.get("unit", "")
 
+        # results written before the basins were recorded have no basin column
+        basins = any("basin" in st for st in starts)
+        summary = basin_summary(starts) if basins else None
         out.append(("Starts (the optimum is local: one row per start design)",
-                    ["start", "IPOPT status", "objective", "unit", "relative to kept", "kept"],
+                    ["start", "IPOPT status", "objective", "unit", "relative to kept",
+                     *(["basin"] if basins else []), "kept"],
                     [[str(st["start"]), st["status"], *objective(st),
-                      below_kept(st["objective"]), "yes" if st.get("kept") else ""]
-                     for st in starts], ""))
+                      below_kept(st["objective"]),
+                      *([_fmt(st.get("basin")) if st.get("basin") is not None else "failed"]
+                        if basins else []), "yes" if st.get("kept") else ""]
+                     for st in starts], summary.get("summary", "") if summary else ""))
     solver = result.get("solver", {})
     if solver:
         out.append(("Solver", ["item", "value"],

@@ -19,6 +19,7 @@ from ..physics import platform as pf
 from ..physics.station import DESIGN_UNITS, Design, ModelConstants
 from ..problems import design as dn
 from ..problems.audit import audit_power, audit_summary, format_audit
+from ..problems.design.starts import basin_summary
 from . import build
 from . import design_orbits as do
 from .design_full_model import rest_check
@@ -183,14 +184,18 @@ class StartProgress:
     """Progress of a design study's stages on stderr (off when ``quiet``): a line per start as
     it begins ("2 sails, start 1 of 3 …"), ended when it returns with its IPOPT status, AEP,
     iterations and time, then one line per stage it went through (cold start, relaxed rating,
-    warm start; the periodic homotopy's stages). ``close`` ends an open line, also when the
-    solve raised, so the next message starts on a line of its own."""
+    warm start; the periodic homotopy's stages). Stages reported live (:meth:`stage`, the
+    solver's ``on_stage``) are printed as they end, and the start's result then gets a line of
+    its own. ``close`` ends an open line, also when the solve raised, so the next message
+    starts on a line of its own."""
 
     def __init__(self, quiet: bool = False, stream=None):
         self.quiet = quiet
         self.stream = stream if stream is not None else sys.stderr
         self.open = False
         self.started = 0.0
+        self.text = ""
+        self.live = 0
 
     def _write(self, text: str) -> None:
         if not self.quiet:
@@ -205,6 +210,18 @@ class StartProgress:
         self.close()
         self._write(f"  design: {text} …")
         self.open, self.started = not self.quiet, time.monotonic()
+        self.text, self.live = text, 0
+
+    def _stage_line(self, st: dict) -> None:
+        self._write(f"      {st.get('stage', '?')}: {st.get('status', '?')}, "
+                    f"{st.get('iterations', '?')} iterations, "
+                    f"{float(st.get('wall_time_s', 0.0)):.1f} s\n")
+
+    def stage(self, name: str, row: dict) -> None:
+        """A stage of the running start has ended (``on_stage`` of the solver)."""
+        self.close()
+        self._stage_line(dict(row, stage=name))
+        self.live += 1
 
     def end(self, sol: dn.DesignSolution) -> None:
         aep = sol.outputs.get("aep_J") if isinstance(sol.outputs, dict) else None
@@ -212,12 +229,12 @@ class StartProgress:
         if aep is not None:
             figures.append(f"AEP {float(aep) / _KWH_J:.4g} kWh")
         figures.append(f"{sum(int(st.get('iterations', 0)) for st in sol.stages)} iterations")
-        self._write(f" {', '.join(figures)} ({time.monotonic() - self.started:.1f} s)\n")
+        head = f"  design: {self.text}:" if self.live else ""
+        self._write(f"{head} {', '.join(figures)} ({time.monotonic() - self.started:.1f} s)\n")
         self.open = False
-        for st in sol.stages:
-            self._write(f"      {st.get('stage', '?')}: {st.get('status', '?')}, "
-                        f"{st.get('iterations', '?')} iterations, "
-                        f"{float(st.get('wall_time_s', 0.0)):.1f} s\n")
+        if not self.live:
+            for st in sol.stages:
+                self._stage_line(st)
 
     def close(self) -> None:
         if self.open:
@@ -239,7 +256,7 @@ def _start_mapper(study: DesignStudy, ex: Execution, progress: StartProgress,
                     progress.begin(f"{spec.n_sails} sail(s), {spec.power_model} model, start "
                                    f"{k + 1} of {len(designs)}")
                     ends.append(dn.solve_start(spec, inputs.site, inputs.limits, inputs.bounds,
-                                               d))
+                                               d, on_stage=progress.stage))
                     progress.end(ends[-1])
             finally:
                 progress.close()
@@ -268,7 +285,9 @@ def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = F
         best, sols = dn.best_over_sail_counts(specs, site, limits, bounds, start,
                                               n_starts=study.n_starts,
                                               map_starts=_start_mapper(study, ex, progress,
-                                                                         inputs))
+                                                                         inputs),
+                                              start_sampling=study.start_sampling,
+                                              seed=study.start_seed)
     if best is not None and len(sols) > 1:
         progress.note(f"kept {best.n_sails} sail(s)")
     shown = best or min(sols, key=lambda s: sum(e for _, e in s.violations()))
@@ -325,18 +344,23 @@ def design_outcome(study: DesignStudy, spec: dn.DesignSpec, shown: dn.DesignSolu
                                "windage": u, "preload_m": s}
                               for v, beta, u, s in _bins(shown, spec)]
     kpis = solution_kpis(shown, spec) | {
-        "condition_number_home": kappa, "objective": study.objective}
-    # the kept solve's status; how the search got there (every start's and every sail count's
-    # end, every stage's iterations and wall time) is the search log (log/, not certified)
+        "condition_number_home": kappa, "objective": study.objective,
+        "by_n_sails": {str(s.n_sails): {"status": s.return_status,
+                                        "objective": s.objective_value} for s in sols}}
     solver = {"name": "ipopt (CasADi nlpsol, exact Hessian, MUMPS)", "status": shown.return_status,
-              "note": "the search's record (every start, every sail count's end, every stage's "
-                      "iterations and wall time, IPOPT's history) is in log/: not certified"}
+              "iterations": sum(st["iterations"] for st in shown.stages),
+              "stages": [{k: v for k, v in st.items() if k != "wall_time_s"}
+                         for st in shown.stages],
+              "note": "wall times are in log/solver_stats.csv (they differ between runs)"}
     result = {
         "study": study.model_dump(mode="json"), "kind": study.kind, "design": design,
         "kpis": kpis, "constraints": constraints,
         "sensitivities": do.folded_sensitivities(shown.sensitivities)[:40],
         "audit": audit, "solver": solver, "versions": versions(), "status": status,
         "full_model_at_rest": rest, "flags": flags}
+    if shown.starts:
+        # every start's end: the spread shows how local the kept optimum is
+        result["starts"] = shown.starts
     if spec.periodic:
         qs = shown.quasi_static
         result["orbits"] = orbit_list
@@ -356,6 +380,7 @@ def design_outcome(study: DesignStudy, spec: dn.DesignSpec, shown: dn.DesignSolu
         f"n_sails {shown.n_sails})",
         f"  AEP {out['aep_J'] / _KWH_J:.4g} kWh, cost proxy {out['cost']:.4g}, "
         f"peak leg force {shown.value('leg_force_design_N'):.4g} N, κ {kappa:.3g}",
+        *([f"  starts: {basin_summary(shown.starts)['summary']}"] if shown.starts else []),
         *[f"  FAILED: {f}" for f in failures],
         *[f"  !! FLAG: {f}" for f in flags],
         "  physics audit:", "    " + format_audit(audit_lines).replace("\n", "\n    ")])
@@ -397,12 +422,3 @@ def _common_tables(bundle: ResultBundle, shown, sols, study, spec, pose_rows) ->
     bundle.add_log("solver_stats", ["n_sails", "stage", "status", "iterations", "wall_time_s"],
                    [[s.n_sails, st["stage"], st["status"], st["iterations"], st["wall_time_s"]]
                     for s in sols for st in s.stages])
-    # every start's end (the spread shows how local the kept optimum is) and every sail count's
-    # end: records of the search; the kept one's objective is the recomputed AEP or cost
-    unit = dn.OBJECTIVE_UNITS[spec.objective]
-    bundle.add_log("starts", ["n_sails", "start", "status", "objective", "unit", "kept"],
-                   [[s.n_sails, st["start"], st["status"], st["objective"], st["unit"],
-                     bool(st["kept"]) and s is shown] for s in sols for st in s.starts])
-    bundle.add_log("by_n_sails", ["n_sails", "status", "objective", "unit", "kept"],
-                   [[s.n_sails, s.return_status, s.objective_value, unit, s is shown]
-                    for s in sols])
