@@ -92,6 +92,31 @@ def _bench_periodic_design(quick: bool) -> dict:
                                  time_factor=5.0 if quick else 20.0)
 
 
+@benchmark("design_global_starts")
+def _bench_global_starts(quick: bool) -> dict:
+    from ..studies.design import problem_inputs
+    from .design import bench_global_starts
+
+    study = _shipped("seed_1kw_design")
+    specs, params, limits, bounds, start = problem_inputs(study)
+    if quick:
+        specs = specs[:1]
+    return bench_global_starts(specs, params, limits, bounds, start,
+                               n_starts=4 if quick else 32,
+                               shipped_starts=2 if quick else study.n_starts)
+
+
+@benchmark("periodic_design_wall_time")
+def _bench_periodic_wall(quick: bool) -> dict:
+    from ..studies.design import problem_inputs
+    from .design import bench_periodic_wall_time
+
+    study = _shipped("seed_1kw_design_periodic", "examples/periodic")
+    specs, params, limits, bounds, start = problem_inputs(study)
+    return bench_periodic_wall_time(specs, params, limits, bounds, start,
+                                    n_starts=1 if quick else study.n_starts)
+
+
 @benchmark("pareto_warm_vs_cold")
 def _bench_pareto(quick: bool) -> dict:
     from ..studies.pareto import run_pareto

@@ -149,3 +149,69 @@ def bench_periodic_design(spec: dn.DesignSpec, params, limits, bounds, design0,
     out = _comparison(nlp, ipopt, other)
     out["ratio_is_lower_bound"] = other["stopped_at_time_limit"]
     return out
+
+
+def bench_global_starts(specs, params, limits, bounds, design0, n_starts: int = 32,
+                        shipped_starts: int = 4, seed: int = 20261213) -> dict:
+    """The multi-start of each sail count (issue 18): ``n_starts`` space-filling starts
+    (:func:`design.strategy.start_designs`), with the fraction of failed starts (target ≤ 5 %),
+    the best-basin hit rate (starts that reached the best basin's objective and design), the
+    best and second-best basins; and the study's own answer (``shipped_starts`` perturbed
+    starts, the shipped default) against the best of the space-filling search (target: within
+    0.1 %). Wall times are of this machine and its load."""
+    from ..problems.design.starts import basin_summary
+
+    per_count = []
+    for spec in specs:
+        t0 = time.perf_counter()
+        sol = dn.solve_design(spec, params, limits, bounds, design0, n_starts=n_starts,
+                              start_sampling="space_filling", seed=seed)
+        wall = time.perf_counter() - t0
+        summary = basin_summary(sol.starts)
+        t1 = time.perf_counter()
+        shipped = dn.solve_design(spec, params, limits, bounds, design0, n_starts=shipped_starts)
+        shipped_wall = time.perf_counter() - t1
+        best = summary["best"]["objective"] if summary["best"] else None
+        gap = (None if best is None or not shipped.ok
+               else (best - shipped.objective_value) / abs(best)
+               * (1.0 if spec.objective == "aep" else -1.0))
+        per_count.append({
+            "n_sails": spec.n_sails, "n_starts": n_starts, "wall_time_s": wall,
+            "failed_fraction": summary["n_failed"] / n_starts,
+            "failed": summary["failed"],
+            "best_basin_hit_rate": (summary["best"]["n_starts"] / n_starts if summary["best"]
+                                    else 0.0),
+            "best_objective": best,
+            "second_best_objective": (summary["second_best"]["objective"]
+                                      if summary["second_best"] else None),
+            "n_basins": summary["n_basins"], "summary": summary["summary"],
+            "objective_unit": dn.OBJECTIVE_UNITS[spec.objective],
+            "shipped_starts": shipped_starts, "shipped_status": shipped.return_status,
+            "shipped_objective": shipped.objective_value if shipped.ok else None,
+            "shipped_wall_time_s": shipped_wall,
+            "shipped_shortfall_relative_to_best": gap})
+    worst_fail = max(r["failed_fraction"] for r in per_count)
+    gaps = [r["shipped_shortfall_relative_to_best"] for r in per_count
+            if r["shipped_shortfall_relative_to_best"] is not None]
+    return {"per_n_sails": per_count, "failed_fraction_max": worst_fail,
+            "target_failed_fraction": 0.05,
+            "best_basin_hit_rate_min": min(r["best_basin_hit_rate"] for r in per_count),
+            "shipped_shortfall_max": max(gaps) if gaps else None,
+            "target_shipped_shortfall": 1e-3}
+
+
+def bench_periodic_wall_time(specs, params, limits, bounds, design0, n_starts: int) -> dict:
+    """The periodic design study's solve (every start's homotopy, the NLPs' build included, no
+    3-D verification) timed end to end, with each stage's wall time (target ≤ 90 s)."""
+    t0 = time.perf_counter()
+    best, sols = dn.best_over_sail_counts(specs, params, limits, bounds, design0,
+                                          n_starts=n_starts)
+    wall = time.perf_counter() - t0
+    stages = [{"n_sails": s.n_sails, "stage": st["stage"], "status": st["status"],
+               "wall_time_s": st["wall_time_s"]} for s in sols for st in s.stages]
+    return {"wall_time_s": wall, "target_wall_time_s": 90.0, "n_starts": n_starts,
+            "status": "ok" if best is not None else "no converged sail count",
+            "objective": None if best is None else best.objective_value,
+            "objective_unit": dn.OBJECTIVE_UNITS[specs[0].objective],
+            "stage_wall_time_s_total": sum(st["wall_time_s"] for st in stages),
+            "stages": stages}
