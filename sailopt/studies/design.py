@@ -344,23 +344,18 @@ def design_outcome(study: DesignStudy, spec: dn.DesignSpec, shown: dn.DesignSolu
                                "windage": u, "preload_m": s}
                               for v, beta, u, s in _bins(shown, spec)]
     kpis = solution_kpis(shown, spec) | {
-        "condition_number_home": kappa, "objective": study.objective,
-        "by_n_sails": {str(s.n_sails): {"status": s.return_status,
-                                        "objective": s.objective_value} for s in sols}}
+        "condition_number_home": kappa, "objective": study.objective}
+    # the kept solve's status; how the search got there (every start's and every sail count's
+    # end, every stage's iterations and wall time) is the search log (log/, not certified)
     solver = {"name": "ipopt (CasADi nlpsol, exact Hessian, MUMPS)", "status": shown.return_status,
-              "iterations": sum(st["iterations"] for st in shown.stages),
-              "stages": [{k: v for k, v in st.items() if k != "wall_time_s"}
-                         for st in shown.stages],
-              "note": "wall times are in log/solver_stats.csv (they differ between runs)"}
+              "note": "the search's record (every start, every sail count's end, every stage's "
+                      "iterations and wall time, IPOPT's history) is in log/: not certified"}
     result = {
         "study": study.model_dump(mode="json"), "kind": study.kind, "design": design,
         "kpis": kpis, "constraints": constraints,
         "sensitivities": do.folded_sensitivities(shown.sensitivities)[:40],
         "audit": audit, "solver": solver, "versions": versions(), "status": status,
         "full_model_at_rest": rest, "flags": flags}
-    if shown.starts:
-        # every start's end: the spread shows how local the kept optimum is
-        result["starts"] = shown.starts
     if spec.periodic:
         qs = shown.quasi_static
         result["orbits"] = orbit_list
@@ -422,3 +417,14 @@ def _common_tables(bundle: ResultBundle, shown, sols, study, spec, pose_rows) ->
     bundle.add_log("solver_stats", ["n_sails", "stage", "status", "iterations", "wall_time_s"],
                    [[s.n_sails, st["stage"], st["status"], st["iterations"], st["wall_time_s"]]
                     for s in sols for st in s.stages])
+    # every start's end (the spread shows how local the kept optimum is) and every sail count's
+    # end: records of the search; the kept one's objective is the recomputed AEP or cost
+    unit = dn.OBJECTIVE_UNITS[spec.objective]
+    bundle.add_log("starts", ["n_sails", "start", "status", "objective", "unit", "basin",
+                              "kept"],
+                   [[s.n_sails, st["start"], st["status"], st["objective"], st["unit"],
+                     st.get("basin"), bool(st["kept"]) and s is shown]
+                    for s in sols for st in s.starts])
+    bundle.add_log("by_n_sails", ["n_sails", "status", "objective", "unit", "kept"],
+                   [[s.n_sails, s.return_status, s.objective_value, unit, s is shown]
+                    for s in sols])
