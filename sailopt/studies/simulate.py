@@ -27,14 +27,10 @@ from ..physics.legs import LegModel
 from ..physics.limits import drag_device_power_coefficient_max
 from ..physics.station import Design
 from ..problems.audit import audit_power, audit_summary, format_audit
-from ..problems.simulation import (
-    StationSimulator,
-    constant_windage_law,
-    in_phase_windage_law,
-    static_equilibrium,
-)
+from ..problems.simulation import StationSimulator, static_equilibrium
 from ..problems.simulation_result import DecimatedRun, SimulationResult
 from ..problems.verification import DesignControl, design_windage_law
+from ..problems.windage_laws import constant_windage_law, in_phase_windage_law
 from . import build
 from .outcome import StudyOutcome
 from .results import ResultBundle, constraint, quantity, versions

@@ -11,7 +11,8 @@ from sailopt.bench.simulation import benchmark_station
 from sailopt.physics import iec_wind
 from sailopt.problems.closed_loop import ClosedLoop, TiltGuard, wind_plane_tilt
 from sailopt.problems.preload import DEFAULT_PRESCRIBED, PreloadQPConfig
-from sailopt.problems.simulation import StationSimulator, in_phase_windage_law, static_equilibrium
+from sailopt.problems.simulation import StationSimulator, static_equilibrium
+from sailopt.problems.windage_laws import in_phase_windage_law
 
 BASE = 0.15
 BETA = math.radians(10.5)

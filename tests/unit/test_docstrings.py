@@ -36,7 +36,7 @@ CONVERTED = (
     "sailopt.problems.audit", "sailopt.problems.jit", "sailopt.problems.linearize",
     "sailopt.problems.pareto", "sailopt.problems.portable", "sailopt.problems.run_stream",
     "sailopt.problems.simulation", "sailopt.problems.simulation_result",
-    "sailopt.problems.step_functions",
+    "sailopt.problems.step_functions", "sailopt.problems.windage_laws",
     "sailopt.problems.collocation.floquet", "sailopt.problems.collocation.periodic",
     "sailopt.problems.preload.active_set", "sailopt.problems.preload.cvxpy_solver",
     "sailopt.problems.preload.formulation",

@@ -279,11 +279,8 @@ def test_sizing_and_simulate_runs_report_progress(monkeypatch, capsys):
 
 
 def _station():
-    from sailopt.problems.simulation import (
-        StationSimulator,
-        in_phase_windage_law,
-        static_equilibrium,
-    )
+    from sailopt.problems.simulation import StationSimulator, static_equilibrium
+    from sailopt.problems.windage_laws import in_phase_windage_law
     from sailopt.studies.simulate import station_model, wind_record
 
     study = load_study(ROOT / "studies" / "simulate_turbulent.yaml")

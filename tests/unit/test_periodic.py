@@ -22,7 +22,8 @@ from sailopt.problems.collocation.periodic import (
     PeriodicOrbitProblem,
     station_cycle_dynamics,
 )
-from sailopt.problems.simulation import in_phase_windage_law, simulate_planar
+from sailopt.problems.simulation import simulate_planar
+from sailopt.problems.windage_laws import in_phase_windage_law
 
 # forced mass–spring–damper: m ẍ + (b + c) ẋ + k x = F0 sin ωt, c the PTO damping (design d[0])
 MASS, STIFF, PARASITIC, FORCE, OMEGA = 2.0, 50.0, 0.5, 3.0, 3.0

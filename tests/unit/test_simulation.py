@@ -18,6 +18,7 @@ from sailopt.physics.platform_geometry import PlatformGeometry
 from sailopt.physics.rotations import tilt_rotation
 from sailopt.problems import linearize as LZ
 from sailopt.problems import simulation as S
+from sailopt.problems import windage_laws as W
 
 RHO = 1.225
 AREA = 10.0
@@ -44,7 +45,7 @@ def test_energy_balance_closes_with_wind_damping_friction_and_ramped_preload():
     preloads ramped differently per leg): the residual ΔE + W_PTO + W_fric − W_preload − W_aero
     stays below 1e-4 of the largest energy flow."""
     model = make_model()
-    sim = S.StationSimulator(model, S.in_phase_windage_law(0.05))
+    sim = S.StationSimulator(model, W.in_phase_windage_law(0.05))
     n, dt = 4000, 1e-3
     t = dt * np.arange(n + 1)
     ramp = np.clip((t - 1.0) / 2.0, 0.0, 1.0)
@@ -68,7 +69,7 @@ def test_wind_along_a_mirror_plane_gives_no_out_of_plane_motion():
     the plane normal stay at round-off (1e-12); a wind off the mirror planes moves the body out
     of its plane (contrast, so the check can fail)."""
     model = make_model()
-    sim = S.StationSimulator(model, S.in_phase_windage_law(0.05))
+    sim = S.StationSimulator(model, W.in_phase_windage_law(0.05))
     x_eq = S.static_equilibrium(model, 0.002)
     n, dt = 1500, 2e-3
     t = dt * np.arange(n + 1)
@@ -200,7 +201,7 @@ def test_in_phase_windage_extracts_power_below_the_drag_device_bound(amplitude_r
     V, alpha, freq = 5.0, 0.3, 0.5
     model = make_model(SeedConstantAero(0.0, 1.24), shear_exponent=0.0, windage_min=0.05)
     mean = _cycle_mean_aero_power(model, alpha, amplitude_rad, freq, V,
-                                  S.in_phase_windage_law(0.01))
+                                  W.in_phase_windage_law(0.01))
     bound = drag_device_power_coefficient_max(1.24) * wind_power_W(RHO, AREA, V)
     assert 0 < mean < bound
 
@@ -210,7 +211,7 @@ def test_3d_trajectory_equals_planar_trajectory_in_a_mirror_plane():
     the 6-DOF model integrated by the same RK4 steps give the same y, z, φ history for a wind
     along a mirror plane (to 1e-10; both models are exact there, the difference is round-off)."""
     model = make_model()
-    law = S.in_phase_windage_law(0.05)
+    law = W.in_phase_windage_law(0.05)
     alpha = P.symmetric_wind_directions_rad(model.geometry)[2]
     x_eq = S.static_equilibrium(model, 0.003)
     s0 = P.project_to_plane(alpha, x_eq)
@@ -229,7 +230,7 @@ def test_rk4_agrees_with_cvodes_for_smooth_inputs():
     """Fixed-step RK4 (dt = 10 ms) and adaptive CVODES (rtol 1e-10) on the same smooth wind:
     states agree to 1e-6 (RK4's global error O(dt⁴))."""
     model = make_model()
-    sim = S.StationSimulator(model, S.constant_windage_law(0.8))
+    sim = S.StationSimulator(model, W.constant_windage_law(0.8))
     n, dt = 150, 1e-2
     t = dt * np.arange(n + 1)
     x0 = S.static_equilibrium(model, 0.0)
@@ -269,7 +270,7 @@ def test_bad_simulation_inputs_raise_value_errors():
     with pytest.raises(ValueError, match="method"):
         sim.simulate(x0, 1e-2, 5, 4.0, 0.0, method="euler")
     with pytest.raises(ValueError, match="width_m_s"):
-        S.in_phase_windage_law(0.0)
+        W.in_phase_windage_law(0.0)
 
 
 def test_compiled_simulator_matches_virtual_machine():

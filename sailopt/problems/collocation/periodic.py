@@ -55,14 +55,8 @@ from sailopt.physics.planar import (
 )
 from sailopt.physics.platform import jacobian, leg_lengths_m
 from sailopt.physics.rotations import downwind_unit_vector
-from sailopt.problems.simulation import (
-    StationSimulator,
-    WindageLaw,
-    downwind_speed_m_s,
-    in_phase_windage_law,
-    simulate_planar,
-    static_equilibrium,
-)
+from sailopt.problems.simulation import StationSimulator, simulate_planar, static_equilibrium
+from sailopt.problems.windage_laws import WindageLaw, downwind_speed_m_s, in_phase_windage_law
 
 _INF = 1e20  # IPOPT's "no bound" (nlp_lower/upper_bound_inf = ±1e19)
 
