@@ -17,13 +17,13 @@ from ..studies.results import atomic_write_text, load_tables, to_json_text
 from .headline import (
     HOURS_PER_YEAR,
     KWH_J,
-    _fmt,
     design_table,
+    format_value,
     headline_rows,
     status_line,
     verified_aep_kWh,
 )
-from .tables import _binding, _sections, constraint_state
+from .tables import binding_table, constraint_state, folded_tables
 
 __all__ = ["HOURS_PER_YEAR", "KWH_J", "caption", "constraint_state", "design_table",
            "figures_for", "headline_rows", "regenerate_report", "report_files", "report_html",
@@ -119,17 +119,18 @@ def report_markdown(result: dict, figures: dict[str, bytes], tables: dict | None
     if claims:
         parts += ["", "## Seed claims: as printed and consistent", "", _md_table(
             ["claim", "source", "paper", "as printed", "consistent", "unit", "verdict"],
-            [[c["claim"], c["source"], _fmt(c["paper"]), _fmt(c["sailopt_as_printed"]),
-              _fmt(c["consistent_model"]), c["unit"], c["verdict"]] for c in claims])]
+            [[c["claim"], c["source"], format_value(c["paper"]),
+              format_value(c["sailopt_as_printed"]), format_value(c["consistent_model"]),
+              c["unit"], c["verdict"]] for c in claims])]
     if other:
         parts += ["", "## Figures", ""]
         for fname in other:
             parts += [f"![{caption(result.get('kind'), fname)}]({fname})", ""]
-    header, rows, note = _binding(result)
+    header, rows, note = binding_table(result)
     parts += ["", "## Binding constraints and sensitivities", ""]
     parts += [_md_table(header, rows)] if rows else [f"_{note}_"]
     parts += ["", "## Full tables"]
-    for name, header, rows, note in _sections(result, tables):
+    for name, header, rows, note in folded_tables(result, tables):
         parts += ["", "<details>", f"<summary>{name} ({len(rows)} rows)</summary>", ""]
         if note:
             parts += [f"_{note}_", ""]
@@ -201,16 +202,17 @@ def report_html(result: dict, figures: dict[str, bytes], tables: dict | None = N
     if claims:
         body.append("<h2>Seed claims: as printed and consistent</h2>" + _html_table(
             ["claim", "source", "paper", "as printed", "consistent", "unit", "verdict"],
-            [[c["claim"], c["source"], _fmt(c["paper"]), _fmt(c["sailopt_as_printed"]),
-              _fmt(c["consistent_model"]), c["unit"], c["verdict"]] for c in claims]))
+            [[c["claim"], c["source"], format_value(c["paper"]),
+              format_value(c["sailopt_as_printed"]), format_value(c["consistent_model"]),
+              c["unit"], c["verdict"]] for c in claims]))
     if other:
         body.append("<h2>Figures</h2>")
         body += [_img(f, figures[f], caption(kind, f)) for f in other]
-    header, rows, note = _binding(result)
+    header, rows, note = binding_table(result)
     body.append("<h2>Binding constraints and sensitivities</h2>")
     body.append(_html_table(header, rows) if rows else f"<p class='note'>{h(note)}</p>")
     body.append("<h2>Full tables</h2>")
-    for name, header, rows, note in _sections(result, tables):
+    for name, header, rows, note in folded_tables(result, tables):
         body.append(f"<details><summary>{h(name)} ({len(rows)} rows)</summary>"
                     + (f"<p class='note'>{h(note)}</p>" if note else "")
                     + _html_table(header, rows) + "</details>")

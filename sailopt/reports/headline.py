@@ -21,8 +21,24 @@ GOOD_STATUS = {"feasible", "reproduced", "optimal", "success", "converged"}
 _NEG_ZERO = re.compile(r"^-(0(\.0*)?(e[+-]?\d+)?)$")
 
 
-def _num(x: float, spec: str = ".4g") -> str:
-    """``x`` formatted with ``spec``; a value that rounds to zero never shows as "-0"."""
+def format_number(x: float, spec: str = ".4g") -> str:
+    """``x`` formatted with ``spec``; a value that rounds to zero never shows as "-0".
+
+    None shows as "–", a bool as "yes"/"no", an int as itself (with thousands separators from
+    10 000 on), a non-finite float as ``str(x)``.
+
+    Parameters
+    ----------
+    x : float, int, bool or None
+        The number, in whatever unit the caller labels it with.
+    spec : str, optional
+        The format specification for a finite float.
+
+    Returns
+    -------
+    str
+        The text.
+    """
     if x is None:
         return "–"
     if isinstance(x, bool):
@@ -36,22 +52,35 @@ def _num(x: float, spec: str = ".4g") -> str:
     return m.group(1) if m else text
 
 
-def _fmt(x) -> str:
+def format_value(x) -> str:
+    """A result value as report text: numbers by :func:`format_number`, lists and dicts joined.
+
+    Parameters
+    ----------
+    x : object
+        A number, None, a list (of values, or of dicts as "k v, …; …"), a dict ("k: v; …") or
+        anything else (``str``).
+
+    Returns
+    -------
+    str
+        The text.
+    """
     if x is None:
         return "–"
     if isinstance(x, (bool, int, float)):
-        return _num(x)
+        return format_number(x)
     if isinstance(x, list):
         if x and all(isinstance(v, dict) for v in x):
-            return "; ".join(", ".join(f"{k} {_fmt(v)}" for k, v in d.items()) for d in x)
-        return ", ".join(_fmt(v) for v in x)
+            return "; ".join(", ".join(f"{k} {format_value(v)}" for k, v in d.items()) for d in x)
+        return ", ".join(format_value(v) for v in x)
     if isinstance(x, dict):
-        return "; ".join(f"{k}: {_fmt(v)}" for k, v in x.items())
+        return "; ".join(f"{k}: {format_value(v)}" for k, v in x.items())
     return str(x)
 
 
 def _energy(value_J: float | None) -> str:
-    return "–" if value_J is None else f"{_num(value_J / KWH_J, ',.4g')} kWh"
+    return "–" if value_J is None else f"{format_number(value_J / KWH_J, ',.4g')} kWh"
 
 
 # --- status -------------------------------------------------------------------------------------
@@ -136,9 +165,9 @@ def _verification_rows(result: dict, design_aep_kWh: float | None,
                  "in the consistent 3-D model")]
     beside = ""
     if design_aep_kWh:
-        beside = (f"design model {_num(design_aep_kWh, ',.4g')} kWh "
-                  f"({_num(100 * (ver - design_aep_kWh) / design_aep_kWh, '+.1f')} %) · ")
-    rows = [(verified_name, f"{_num(ver, ',.4g')} kWh",
+        beside = (f"design model {format_number(design_aep_kWh, ',.4g')} kWh "
+                  f"({format_number(100 * (ver - design_aep_kWh) / design_aep_kWh, '+.1f')} %) · ")
+    rows = [(verified_name, f"{format_number(ver, ',.4g')} kWh",
              beside + "steady runs in the consistent 3-D model, method of bins")]
     if block is not None:
         rows.append(("3-D verification", "holds" if block.get("holds") else "does NOT hold",
@@ -163,26 +192,30 @@ def _design_headline(result: dict) -> list[tuple[str, str, str]]:
     rows.insert(1, ("AEP, design model", _energy(aep),
                     f"{k.get('power_model', '?')} model, IEC 61400-12-1 method of bins"))
     if "aep_quasi_static_kWh" in k:
-        rows.append(("AEP, quasi-static start", f"{_num(k['aep_quasi_static_kWh'], ',.4g')} kWh",
+        rows.append(("AEP, quasi-static start",
+                     f"{format_number(k['aep_quasi_static_kWh'], ',.4g')} kWh",
                      "the periodic homotopy's start"))
     ver, p3 = verified_aep_kWh(result), _verified_power(result)
     if rated and aep is not None:
         if ver is not None and p3 and max(p3) > 0:
-            rows.append(("rated power", f"{_num(max(p3), ',.4g')} W in 3-D",
-                         f"design model {_num(rated, ',.4g')} W; largest bin power"))
+            rows.append(("rated power", f"{format_number(max(p3), ',.4g')} W in 3-D",
+                         f"design model {format_number(rated, ',.4g')} W; largest bin power"))
             rows.append(("capacity factor",
-                         f"{_num(ver / (max(p3) * HOURS_PER_YEAR / 1e3), '.3f')} in 3-D",
-                         f"design model {_num(aep / (rated * HOURS_PER_YEAR * 3600.0), '.3f')}; "
+                         f"{format_number(ver / (max(p3) * HOURS_PER_YEAR / 1e3), '.3f')} in 3-D",
+                         "design model "
+                         f"{format_number(aep / (rated * HOURS_PER_YEAR * 3600.0), '.3f')}; "
                          "AEP / (rated power · 8760 h)"))
         else:
-            rows.append(("rated power", f"{_num(rated, ',.4g')} W", "largest bin power"))
-            rows.append(("capacity factor", _num(aep / (rated * HOURS_PER_YEAR * 3600.0), ".3f"),
+            rows.append(("rated power", f"{format_number(rated, ',.4g')} W", "largest bin power"))
+            rows.append(("capacity factor",
+                         format_number(aep / (rated * HOURS_PER_YEAR * 3600.0), ".3f"),
                          "AEP / (rated power · 8760 h)"))
     rows += _basin_rows(result)
-    rows += [("cost proxy", _num(k.get("cost_proxy")), "cost units"),
-             ("sails", _fmt(_q(result, "design", "n_sails", "value")), ""),
-             ("peak leg force", f"{_num(k.get('peak_leg_force_N'), ',.4g')} N", "design force"),
-             ("moving mass", f"{_num(k.get('moving_mass_kg'), ',.4g')} kg", "")]
+    rows += [("cost proxy", format_number(k.get("cost_proxy")), "cost units"),
+             ("sails", format_value(_q(result, "design", "n_sails", "value")), ""),
+             ("peak leg force", f"{format_number(k.get('peak_leg_force_N'), ',.4g')} N",
+              "design force"),
+             ("moving mass", f"{format_number(k.get('moving_mass_kg'), ',.4g')} kg", "")]
     return rows
 
 
@@ -200,8 +233,8 @@ def _basin_rows(result: dict) -> list[tuple[str, str, str]]:
     def objective(rec):
         value = rec.get("objective")
         if rec.get("unit") == "J" and isinstance(value, (int, float)):
-            return f"{_num(value / KWH_J, ',.6g')} kWh"
-        return f"{_fmt(value)} {rec.get('unit', '')}".strip()
+            return f"{format_number(value / KWH_J, ',.6g')} kWh"
+        return f"{format_value(value)} {rec.get('unit', '')}".strip()
 
     best, second = b["best"], b.get("second_best")
     detail = [f"best basin {objective(best)}"]
@@ -221,9 +254,9 @@ def _pareto_headline(result: dict) -> list[tuple[str, str, str]]:
     rows = _verification_rows(result, k.get("chosen_aep_kWh"),
                               "chosen design's AEP, verified in 3-D")
     rows[1:1] = [("chosen design's AEP, design model",
-                  f"{_num(k.get('chosen_aep_kWh'), ',.4g')} kWh",
+                  f"{format_number(k.get('chosen_aep_kWh'), ',.4g')} kWh",
                   "largest AEP per cost among the Pareto points")]
-    rows += [("chosen design's cost", _num(k.get("chosen_cost")), "cost units"),
+    rows += [("chosen design's cost", format_number(k.get("chosen_cost")), "cost units"),
              ("points on the front", f"{k.get('n_points', '?')} budgets, {len(groups)} distinct "
               "designs", f"{k.get('n_dominated', 0)} dominated, {k.get('n_failed', 0)} failed")]
     return rows
@@ -231,35 +264,41 @@ def _pareto_headline(result: dict) -> list[tuple[str, str, str]]:
 
 def _sizing_headline(result: dict) -> list[tuple[str, str, str]]:
     k = result.get("kpis", {})
-    rows = [("rated power", f"{_num(k.get('rated_power_W'), ',.4g')} W", "N of seed 000 eq. 1")]
+    rows = [("rated power", f"{format_number(k.get('rated_power_W'), ',.4g')} W",
+             "N of seed 000 eq. 1")]
     for case, aep in (k.get("aep_seed_formula_kWh") or {}).items():
         bound = k.get("aep_consistent_bound_kWh", {}).get(case)
-        rows.append((f"AEP, {case}", f"{_num(aep, ',.4g')} kWh seeds' formula (flagged) · "
-                     f"{_num(bound, ',.4g')} kWh consistent bound",
-                     f"capacity factor {_num(k['capacity_factor_seed_formula'][case], '.3f')} · "
-                     f"{_num(k['capacity_factor_consistent_bound'][case], '.3f')}"))
+        rows.append((f"AEP, {case}",
+                     f"{format_number(aep, ',.4g')} kWh seeds' formula (flagged) · "
+                     f"{format_number(bound, ',.4g')} kWh consistent bound",
+                     "capacity factor "
+                     f"{format_number(k['capacity_factor_seed_formula'][case], '.3f')} · "
+                     f"{format_number(k['capacity_factor_consistent_bound'][case], '.3f')}"))
     site = _q(result, "design", "site_mean_wind_speed")
     if isinstance(site, dict):
-        rows.append(("site", f"{_num(site['value'], '.3g')} m/s mean", site.get("description", "")))
+        rows.append(("site", f"{format_number(site['value'], '.3g')} m/s mean",
+                     site.get("description", "")))
     for s in _q(result, "design", "sails_by_speed", default=[]) or []:
-        rows.append((f"sails, {s['case']}", f"{s['n_sails']} × D {_num(s['outer_diameter_m'], '.3g')}"
-                     f" m", f"seed area {_num(s['seed_area_m2'], '.4g')} m²"))
-    rows.append(("largest leg force", f"{_num(k.get('max_leg_force_N'), ',.4g')} N",
+        rows.append((f"sails, {s['case']}",
+                     f"{s['n_sails']} × D {format_number(s['outer_diameter_m'], '.3g')}"
+                     f" m", f"seed area {format_number(s['seed_area_m2'], '.4g')} m²"))
+    rows.append(("largest leg force", f"{format_number(k.get('max_leg_force_N'), ',.4g')} N",
                  "worst pose and case"))
     return rows
 
 
 def _simulate_headline(result: dict) -> list[tuple[str, str, str]]:
     k = result.get("kpis", {})
-    rows = [("mean electrical power", f"{_num(k.get('mean_electrical_power_W'), '.4g')} W",
-             f"at a mean wind of {_num(k.get('mean_wind_m_s'), '.3g')} m/s (second half)"),
-            ("drag-device bound", f"{_num(k.get('drag_device_bound_W'), '.4g')} W",
+    rows = [("mean electrical power", f"{format_number(k.get('mean_electrical_power_W'), '.4g')} W",
+             f"at a mean wind of {format_number(k.get('mean_wind_m_s'), '.3g')} m/s (second half)"),
+            ("drag-device bound", f"{format_number(k.get('drag_device_bound_W'), '.4g')} W",
              "(4/27)·C_D·½ρAv³ at the mean wind"),
-            ("peak tilt", f"{_num(k.get('peak_tilt_deg'), '.3g')} deg", ""),
-            ("energy balance residual", f"{_num(k.get('energy_balance_residual_J'), '.2g')} J",
+            ("peak tilt", f"{format_number(k.get('peak_tilt_deg'), '.3g')} deg", ""),
+            ("energy balance residual",
+             f"{format_number(k.get('energy_balance_residual_J'), '.2g')} J",
              "wind work − PTO − friction − Δ energy")]
     if "qp_infeasible_fraction" in k:
-        rows.append(("preload QP infeasible", _num(k["qp_infeasible_fraction"], ".3g"),
+        rows.append(("preload QP infeasible", format_number(k["qp_infeasible_fraction"], ".3g"),
                      f"of {k.get('control_steps', '?')} controller steps"))
     return rows
 
@@ -292,7 +331,7 @@ def design_table(result: dict) -> list[list[str]]:
     design = result.get("design", {})
     if result.get("kind") == "pareto":
         chosen = design.get("chosen") or {}
-        return [[n, _num(v), DESIGN_UNITS.get(n, "")] for n, v in chosen.items()
+        return [[n, format_number(v), DESIGN_UNITS.get(n, "")] for n, v in chosen.items()
                 if isinstance(v, (int, float))]
-    return [[n, _fmt(q["value"]), q.get("unit", "")] for n, q in design.items()
+    return [[n, format_value(q["value"]), q.get("unit", "")] for n, q in design.items()
             if isinstance(q, dict) and "value" in q]

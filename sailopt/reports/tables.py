@@ -7,7 +7,7 @@ import math
 
 from ..problems.design.starts import basin_summary
 from .front import front_groups
-from .headline import HOURS_PER_YEAR, KWH_J, _fmt, _num, design_table
+from .headline import HOURS_PER_YEAR, KWH_J, design_table, format_number, format_value
 
 BINDING_REL = 1e-6
 """A satisfied row whose margin is at most this fraction of its limit (of 1 where the limit is 0)
@@ -49,17 +49,17 @@ def _margin_text(c: dict) -> str:
     if state == "binding":
         return "0 (at the limit)"
     if state == "FAIL":
-        return f"violated by {_num(-m)} {c.get('unit', '')}".strip()
-    return f"{_num(m)} {c.get('unit', '')}".strip()
+        return f"violated by {format_number(-m)} {c.get('unit', '')}".strip()
+    return f"{format_number(m)} {c.get('unit', '')}".strip()
 
 
 def _constraint_rows(cons: list[dict], sens: dict[str, str]) -> list[list[str]]:
     rows = []
     for c in sorted(cons, key=_constraint_sort_key):
         state, rel = constraint_state(c)
-        rows.append([state, c["name"], _fmt(c["value"]), _fmt(c.get("lower")),
-                     _fmt(c.get("upper")), c.get("unit", ""), _margin_text(c),
-                     "–" if rel is None else _num(rel, ".3g"), sens.get(c["name"], "")])
+        rows.append([state, c["name"], format_value(c["value"]), format_value(c.get("lower")),
+                     format_value(c.get("upper")), c.get("unit", ""), _margin_text(c),
+                     "–" if rel is None else format_number(rel, ".3g"), sens.get(c["name"], "")])
     return rows
 
 
@@ -68,8 +68,8 @@ def _sensitivity_text(s: dict) -> str:
     if value is None:
         return "–"
     if unit.startswith("J per "):
-        return f"{_num(value / KWH_J, '.4g')} kWh per {unit[6:]}"
-    return f"{_num(value)} {unit}"
+        return f"{format_number(value / KWH_J, '.4g')} kWh per {unit[6:]}"
+    return f"{format_number(value)} {unit}"
 
 
 # --- sections -----------------------------------------------------------------------------------
@@ -97,16 +97,29 @@ def _aep_bin_rows(result: dict, tables: dict) -> list[list[str]] | None:
     out = []
     for i, r in enumerate(rows):
         p = None if prob is None else float(prob[i])
-        out.append([_num(float(r[header.index("wind_speed_m_s")])),
-                    "–" if p is None else _num(p, ".4g"),
-                    "–" if p is None else _num(p * HOURS_PER_YEAR, ",.1f"),
-                    _num(float(r[header.index("power_W")]), ".4g"),
-                    _num(float(r[header.index("aep_share_J")]) / KWH_J, ".4g")])
+        out.append([format_number(float(r[header.index("wind_speed_m_s")])),
+                    "–" if p is None else format_number(p, ".4g"),
+                    "–" if p is None else format_number(p * HOURS_PER_YEAR, ",.1f"),
+                    format_number(float(r[header.index("power_W")]), ".4g"),
+                    format_number(float(r[header.index("aep_share_J")]) / KWH_J, ".4g")])
     return out
 
 
-def _sections(result: dict, tables: dict | None = None):
-    """(title, header, rows, note) of every full table, folded in the report."""
+def folded_tables(result: dict, tables: dict | None = None):
+    """(title, header, rows, note) of every full table, folded in the report.
+
+    Parameters
+    ----------
+    result : dict
+        The result (result.json).
+    tables : dict, optional
+        The result folder's CSV tables by name (header and rows).
+
+    Returns
+    -------
+    list of tuple
+        (title, header, rows, note) per table, rows as text.
+    """
     tables = tables or {}
     sens = {s["constraint"]: _sensitivity_text(s) for s in result.get("sensitivities", [])
             if isinstance(s, dict) and "constraint" in s}
@@ -124,8 +137,9 @@ def _sections(result: dict, tables: dict | None = None):
                     ["", "figure", "source", "reference area", "area m²", "C_P", "Betz", "C_D",
                      "(4/27)·C_D", "flags"],
                     [["!!" if ln["flags"] else "", ln["figure"], ln["source"], ln["area_name"],
-                      _fmt(ln["area_m2"]), _fmt(ln["power_coefficient"]), _fmt(ln["betz_limit"]),
-                      _fmt(ln["drag_coefficient"]), _fmt(ln["drag_bound"]), "; ".join(ln["flags"])]
+                      format_value(ln["area_m2"]), format_value(ln["power_coefficient"]),
+                      format_value(ln["betz_limit"]), format_value(ln["drag_coefficient"]),
+                      format_value(ln["drag_bound"]), "; ".join(ln["flags"])]
                      for ln in audit["lines"]],
                     "!! rows break a bound; the verdict counts sailopt's own figures only "
                     "(the seeds' are reported, flagged, not hidden)"))
@@ -144,22 +158,22 @@ def _sections(result: dict, tables: dict | None = None):
     kpis = result.get("kpis", {})
     if kpis:
         out.append(("Key figures", ["quantity", "value"],
-                    [[k, _fmt(v)] for k, v in kpis.items() if not isinstance(v, dict)], ""))
+                    [[k, format_value(v)] for k, v in kpis.items() if not isinstance(v, dict)], ""))
     rows = design_table(result)
     if rows and result.get("kind") != "pareto":
         out.append(("Design", ["quantity", "value", "unit"], rows, ""))
     sails = result.get("design", {}).get("sails_by_speed")
     if sails:
         keys = list(sails[0])
-        out.append(("Sails by case", keys, [[_fmt(s[k]) for k in keys] for s in sails], ""))
+        out.append(("Sails by case", keys, [[format_value(s[k]) for k in keys] for s in sails], ""))
     front = result.get("front")
     if front:
         out.append(("Front, one row per distinct design",
                     ["budgets ε", "points", "label", "sails", "AEP kWh", "cost", "status"],
                     [[_eps_range(front, g), str(len(g)), front[g[0]].get("label", ""),
-                      _fmt(front[g[0]].get("n_sails")),
-                      _num((front[g[0]].get("aep_J") or math.nan) / KWH_J, ".5g"),
-                      _num(front[g[0]].get("cost")), front[g[0]].get("status", "")]
+                      format_value(front[g[0]].get("n_sails")),
+                      format_number((front[g[0]].get("aep_J") or math.nan) / KWH_J, ".5g"),
+                      format_number(front[g[0]].get("cost")), front[g[0]].get("status", "")]
                      for g in front_groups(front)],
                     "budgets that gave the same design (the budget does not bind there) are "
                     "one row"))
@@ -173,8 +187,8 @@ def _sections(result: dict, tables: dict | None = None):
 
         def objective(st):
             if st.get("unit") == "J" and st.get("objective") is not None:
-                return _num(st["objective"] / KWH_J, ".6g"), "kWh"
-            return _fmt(st.get("objective")), st.get("unit", "")
+                return format_number(st["objective"] / KWH_J, ".6g"), "kWh"
+            return format_value(st.get("objective")), st.get("unit", "")
 
         # results written before the basins were recorded have no basin column
         basins = any("basin" in st for st in starts)
@@ -184,7 +198,7 @@ def _sections(result: dict, tables: dict | None = None):
                      *(["basin"] if basins else []), "kept"],
                     [[str(st["start"]), st["status"], *objective(st),
                       below_kept(st["objective"]),
-                      *([_fmt(st.get("basin")) if st.get("basin") is not None else "failed"]
+                      *([format_value(st.get("basin")) if st.get("basin") is not None else "failed"]
                         if basins else []), "yes" if st.get("kept") else ""]
                      for st in starts], summary.get("summary", "") if summary else ""))
     solver = result.get("solver", {})
@@ -197,8 +211,8 @@ def _sections(result: dict, tables: dict | None = None):
 def _eps_range(front: list[dict], group: list[int]) -> str:
     eps = [front[i].get("epsilon") for i in group]
     if len(eps) == 1:
-        return _fmt(eps[0])
-    return f"{_fmt(eps[0])} … {_fmt(eps[-1])}"
+        return format_value(eps[0])
+    return f"{format_value(eps[0])} … {format_value(eps[-1])}"
 
 
 def _solver_value(key: str, value) -> str:
@@ -206,11 +220,26 @@ def _solver_value(key: str, value) -> str:
         return "; ".join(f"{s.get('stage', '?')}: {s.get('status', '?')}, "
                          f"{s.get('iterations', '?')} iterations" for s in value
                          if isinstance(s, dict))
-    return _fmt(value)
+    return format_value(value)
 
 
-def _binding(result: dict) -> tuple[list[str], list[list[str]], str]:
-    """The binding (and failed) constraint rows and every sensitivity, largest first."""
+def binding_table(result: dict) -> tuple[list[str], list[list[str]], str]:
+    """The binding (and failed) constraint rows and every sensitivity, largest first.
+
+    Parameters
+    ----------
+    result : dict
+        The result (result.json).
+
+    Returns
+    -------
+    header : list of str
+        The column names.
+    rows : list of list of str
+        One row per binding or failed constraint, then the sensitivities of rows not listed.
+    note : str
+        What an empty table means ("" when there are rows).
+    """
     sens_list = [s for s in result.get("sensitivities", []) if isinstance(s, dict)]
     sens = {s["constraint"]: _sensitivity_text(s) for s in sens_list if "constraint" in s}
     cons = {c["name"]: c for c in result.get("constraints", [])}
