@@ -84,8 +84,8 @@ SMALL_STUDY = {
     "bins": {"first_m_s": 6.0, "last_m_s": 10.0, "width_m_s": 2.0},
     "site": {"wind": {"distribution": "rayleigh", "mean_m_s": 6.0}},
     "limits": {"cost_budget": 5000.0, "sampling_margin_m": 0.02},
-    # the periodic model's designs do not yet hold in the 3-D model (README, verification):
-    # these tests check the periodic solver itself
+    # these tests check the periodic solver and its certificate; the 3-D run is the shipped
+    # study's (its run and check)
     "verification": "none",
 }
 

@@ -174,11 +174,12 @@ _DEAD_LENGTH = "leg stroke within what a cylinder of the closed length gives"
 def settle_cylinder_lengths(nlp, sol: DesignSolution, site) -> DesignSolution:
     """The cylinder's closed length L_c (m) raised to the largest the sampled poses allow
     (min L_i less the sampling margin) and its open length L_o (m) set to what a cylinder of
-    that closed length gives, 2 L_c − d (d the dead length), within the legs' length limit. L_c
+    that closed length gives, 2 L_c − d (d the dead length), at most the legs' length limit. L_c
     and L_o enter no objective and no other row, so the optimum is flat along them (IPOPT ends
     anywhere on 2 L_c − L_o ≥ d: 2.9012 against 2.9014 m between two runs of the periodic study);
     this canonical pair is the longest stroke a cylinder that fits gives, the same on any
     machine. Unchanged when the rows are not there or the pair would not hold."""
+    margin = [lo for name, _v, lo, _hi, _u in sol.rows if name.endswith(_CLOSED_SIDE)]
     closed = [v - lo for name, v, lo, _hi, _u in sol.rows if name.endswith(_CLOSED_SIDE)]
     opened = [v - lo for name, v, lo, _hi, _u in sol.rows if name.endswith(_OPEN_SIDE)]
     dead = [lo for name, _v, lo, _hi, _u in sol.rows if name == _DEAD_LENGTH]
@@ -190,8 +191,8 @@ def settle_cylinder_lengths(nlp, sol: DesignSolution, site) -> DesignSolution:
     tight_c = L_c + min(closed)  # rows L_i − L_c ≥ margin
     least_o = L_o - min(opened)  # rows L_o − L_i ≥ margin
     new_o = 2.0 * tight_c - dead[0]
-    if longest:
-        new_o = min(new_o, min(longest))
+    if longest:  # the pose rows hold the legs the sampling margin inside the length limit
+        new_o = min(new_o, min(longest) + margin[0])
     if new_o < least_o:
         return sol
     x = nlp.layout.with_values(sol.x, {"leg_length_closed_m": tight_c,
