@@ -357,14 +357,17 @@ def design_outcome(study: DesignStudy, spec: dn.DesignSpec, shown: dn.DesignSolu
         "audit": audit, "solver": solver, "versions": versions(), "status": status,
         "full_model_at_rest": rest, "flags": flags}
     if spec.periodic:
-        qs = shown.quasi_static
         result["orbits"] = orbit_list
-        result["quasi_static"] = {"status": qs.return_status, "aep_J": qs.outputs["aep_J"],
-                                  "power_per_bin_W": list(qs.outputs["power_W"])}
-        kpis["aep_quasi_static_kWh"] = qs.outputs["aep_J"] / _KWH_J
         bundle = ResultBundle(result=result)
         bundle.add_table("power_per_bin", *do.orbit_table(
-            orbit_list, qs.outputs["power_W"], out["drag_bound_W"], out["wind_at_sail_m_s"]))
+            orbit_list, out["drag_bound_W"], out["wind_at_sail_m_s"]))
+        # the homotopy's start (the quasi-static optimum of another design) is a record of the
+        # search, not a figure of this design: the log, not certified
+        qs = shown.quasi_static
+        bundle.add_log("quasi_static_start", ["wind_speed_m_s", "power_W", "status"],
+                       [] if qs is None else [[v, float(qs.outputs["power_W"][j]),
+                                               qs.return_status]
+                                              for j, v in enumerate(spec.bin_speeds_m_s)])
     else:
         bundle = ResultBundle(result=result)
         _quasi_static_table(bundle, shown, spec)

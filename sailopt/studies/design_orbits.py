@@ -45,18 +45,17 @@ def orbits(sol: dn.DesignSolution, spec: dn.DesignSpec) -> list[dict]:
     return out
 
 
-def orbit_table(orbit_list: list[dict], qs_power_W, drag_bound_W, wind_at_sail_m_s):
-    """(header, rows) of the per-bin summary of the periodic model next to the quasi-static."""
+def orbit_table(orbit_list: list[dict], drag_bound_W, wind_at_sail_m_s):
+    """(header, rows) of the per-bin summary of the periodic model."""
     header = ["wind_speed_m_s", "wind_at_sail_m_s", "period_s", "tilt_min_deg", "tilt_max_deg",
-              "neutral_tilt_deg", "windage_min", "windage_max", "power_W",
-              "power_quasi_static_W", "drag_bound_W"]
+              "neutral_tilt_deg", "windage_min", "windage_max", "power_W", "drag_bound_W"]
     rows = []
     for j, o in enumerate(orbit_list):
         tilt = np.degrees(o["tilt_rad"])
         rows.append([o["wind_speed_m_s"], float(wind_at_sail_m_s[j]), o["period_s"],
                      float(tilt.min()), float(tilt.max()), math.degrees(o["neutral_tilt_rad"]),
                      min(o["windage"]), max(o["windage"]), o["mean_power_W"],
-                     float(qs_power_W[j]), float(drag_bound_W[j])])
+                     float(drag_bound_W[j])])
     return header, rows
 
 

@@ -126,11 +126,6 @@ def rebuilt_solution(study: DesignStudy, result: dict):
     if not isinstance(rs, str):
         raise RebuildError("solver.status is not a string")
     sol = evaluated(spec, inputs, x, status=dn.status_of(rs), return_status=rs)
-    if spec.periodic:
-        qs = result["quasi_static"]
-        sol = sol.with_changes(quasi_static=sol.with_changes(
-            return_status=qs["status"], outputs={"aep_J": _f(qs["aep_J"], "quasi_static.aep_J"),
-                                                 "power_W": np.array(qs["power_per_bin_W"])}))
     return spec, inputs, sol, [sol]
 
 

@@ -101,10 +101,13 @@ def periodic_result(tmp_path_factory):
 
 def test_periodic_design_orbits_carry_power(periodic_result):
     """The optimum swings in every bin, each orbit's power is below the drag-device bound, and
-    the quasi-static model's power curve is stored next to it."""
+    the homotopy's quasi-static start is kept in the search log."""
     r = json.loads((periodic_result / "result.json").read_text())
     assert r["status"] == "feasible" and r["kpis"]["power_model"] == "periodic"
-    assert len(r["orbits"]) == 3 and len(r["quasi_static"]["power_per_bin_W"]) == 3
+    assert len(r["orbits"]) == 3 and "quasi_static" not in r
+    # the homotopy's quasi-static start is the search's record: log/, not certified
+    start = (periodic_result / "log" / "quasi_static_start.csv").read_text().splitlines()
+    assert start[0] == "wind_speed_m_s,power_W,status" and len(start) == 4
     for o in r["orbits"]:
         assert o["mean_power_W"] > 0.1
         assert np.ptp(o["tilt_rad"]) > math.radians(1)
