@@ -84,10 +84,7 @@ def _bench_periodic_design(quick: bool) -> dict:
     from ..studies.design import problem_inputs
     from .design import bench_periodic_design
 
-    # The periodic study is an example, not a shipped study (issue 15: its design does not hold
-    # in the 3-D model yet); the solver comparison still times its NLP.
-    specs, params, limits, bounds, start = problem_inputs(
-        _shipped("seed_1kw_design_periodic", "examples/periodic"))
+    specs, params, limits, bounds, start = problem_inputs(_shipped("seed_1kw_design_periodic"))
     return bench_periodic_design(specs[0], params, limits, bounds, start,
                                  time_factor=5.0 if quick else 20.0)
 
@@ -111,7 +108,7 @@ def _bench_periodic_wall(quick: bool) -> dict:
     from ..studies.design import problem_inputs
     from .design import bench_periodic_wall_time
 
-    study = _shipped("seed_1kw_design_periodic", "examples/periodic")
+    study = _shipped("seed_1kw_design_periodic")
     specs, params, limits, bounds, start = problem_inputs(study)
     return bench_periodic_wall_time(specs, params, limits, bounds, start,
                                     n_starts=1 if quick else study.n_starts)
@@ -130,10 +127,13 @@ def _bench_pareto(quick: bool) -> dict:
         s = study.model_copy(update={"pareto": study.pareto.model_copy(
             update={"warm_start": warm})})
         t0 = time.perf_counter()
-        res = run_pareto(s, quiet=True).bundle.result
+        bundle = run_pareto(s, quiet=True).bundle
+        res = bundle.result
         key = "warm" if warm else "cold"
         out[f"{key}_wall_s"] = time.perf_counter() - t0
-        out[f"{key}_iterations"] = res["kpis"]["total_iterations"]
+        # iteration counts are the search's record (log/solves.csv), not result.json's
+        header, rows = bundle.log["solves"]
+        out[f"{key}_iterations"] = sum(int(r[header.index("iterations")]) for r in rows)
         out[f"{key}_failed"] = res["kpis"]["n_failed"]
     out["iteration_ratio_cold_over_warm"] = out["cold_iterations"] / max(out["warm_iterations"], 1)
     out["target_ratio"] = 2.0
