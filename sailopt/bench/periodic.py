@@ -7,7 +7,7 @@ import time
 
 import numpy as np
 
-from ..problems.collocation.periodic import PeriodicOrbitProblem
+from ..problems.collocation.station_cycle import PeriodicOrbitProblem
 from .simulation import benchmark_station
 
 

@@ -38,6 +38,7 @@ CONVERTED = (
     "sailopt.problems.simulation", "sailopt.problems.simulation_result",
     "sailopt.problems.step_functions", "sailopt.problems.windage_laws",
     "sailopt.problems.collocation.floquet", "sailopt.problems.collocation.periodic",
+    "sailopt.problems.collocation.station_cycle",
     "sailopt.problems.preload.active_set", "sailopt.problems.preload.cvxpy_solver",
     "sailopt.problems.preload.formulation",
 )

@@ -1,4 +1,5 @@
-"""Periodic cycles by collocation (sailopt.problems.collocation.periodic) and their Floquet certificates
+"""Periodic cycles by collocation (sailopt.problems.collocation.periodic, the station's in
+sailopt.problems.collocation.station_cycle) and their Floquet certificates
 (sailopt.problems.collocation.floquet): analytic oscillators first, then the benchmark station."""
 
 import math
@@ -15,13 +16,8 @@ from sailopt.physics.dynamics import controls_vector
 from sailopt.physics.energy import powers
 from sailopt.physics.limits import drag_device_power_coefficient_max, wind_power_W
 from sailopt.problems.collocation import floquet as F
-from sailopt.problems.collocation.periodic import (
-    CycleDynamics,
-    CycleGuess,
-    PeriodicCollocation,
-    PeriodicOrbitProblem,
-    station_cycle_dynamics,
-)
+from sailopt.problems.collocation.periodic import CycleDynamics, CycleGuess, PeriodicCollocation
+from sailopt.problems.collocation.station_cycle import PeriodicOrbitProblem, station_cycle_dynamics
 from sailopt.problems.simulation import simulate_planar
 from sailopt.problems.windage_laws import in_phase_windage_law
 
