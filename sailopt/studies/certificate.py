@@ -6,13 +6,14 @@ stored points (:mod:`.stored_points`), every figure recomputed by the code ``sai
 and each optimum re-solved to show it is a KKT point of the current model. On top, independent
 checks: the design re-evaluated with plain numpy on a denser grid, the 6-DOF model at rest,
 periodic orbits re-simulated, every hardware limit with its margin, the physics audit.
+The folder's own shape (exactly the files the result writes, the search log, the provenance) is
+checked by :mod:`.certificate_files`.
 Exit 0 only if every check holds; 1 if any fails (a figure that cannot be recomputed fails);
 2 if the folder is not a result."""
 
 from __future__ import annotations
 
 import math
-import re
 import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass, fields
@@ -31,6 +32,7 @@ from ..physics.platform import (
 )
 from ..physics.station import Design
 from . import build
+from .certificate_files import failed, file_set_checks, log_checks, provenance_checks, report_files
 from .ownership import MARKER_NAME
 from .recompute import (
     REL_TOL,
@@ -309,10 +311,6 @@ ReportNames = Callable[[dict, dict], set[str]]
 """(result, tables) → the report and figure file names the result must have."""
 
 
-def _fail(name: str) -> Check:
-    return Check(name, 0.0, None, "-", False)
-
-
 def certify(result_dir: str | Path, report_names: ReportNames | None = None
             ) -> tuple[list[Check], dict]:
     """Every check of a result folder. ``report_names(result, tables)``: the report and
@@ -322,26 +320,26 @@ def certify(result_dir: str | Path, report_names: ReportNames | None = None
     d, result = read_result_folder(result_dir)
     bad = non_finite_paths(result)
     if bad:
-        return [_fail(f"result.json: {p} is not a finite number") for p in bad], result
+        return [failed(f"result.json: {p} is not a finite number") for p in bad], result
     kind = result.get("kind")
     if kind not in KINDS:
-        return [_fail(f"result.json: kind {str(kind)[:40]!r} is not a study kind "
+        return [failed(f"result.json: kind {str(kind)[:40]!r} is not a study kind "
                       f"({', '.join(KINDS)})")], result
     try:
         study = parse_study_dict(result["study"], "result.json study")
     except SailoptError as exc:
-        return [_fail(f"result.json: study is not a valid study "
+        return [failed(f"result.json: study is not a valid study "
                       f"({str(exc).splitlines()[0][:80]})")], result
     except (KeyError, TypeError, ValueError):
-        return [_fail("result.json: study is missing or not a mapping")], result
+        return [failed("result.json: study is missing or not a mapping")], result
     if study.kind != kind:
-        return [_fail(f"result.json: kind {kind!r} but the stored study is a {study.kind!r} "
+        return [failed(f"result.json: kind {kind!r} but the stored study is a {study.kind!r} "
                       "study")], result
     try:
         checks = _certify_kind(d, result, study, kind, report_names)
     except Exception as exc:  # noqa: BLE001 - whatever cannot be recomputed fails, one line
         text = str(exc).splitlines()[0][:100] if str(exc) else ""
-        checks = [_fail(f"cannot recompute the {kind} result: {type(exc).__name__}"
+        checks = [failed(f"cannot recompute the {kind} result: {type(exc).__name__}"
                         + (f": {text}" if text else ""))]
     return checks, result
 
@@ -355,7 +353,7 @@ def _certify_kind(d: Path, result: dict, study, kind: str,
     records: dict = {}
     if points_dir.exists():
         if points_dir.is_symlink() or not points_dir.is_dir():
-            checks.append(_fail("points: not a folder"))
+            checks.append(failed("points: not a folder"))
         else:
             from .stored_points import sealed_points
 
@@ -386,7 +384,7 @@ def _certify_kind(d: Path, result: dict, study, kind: str,
     checks += _audit_checks(fresh.bundle.result, study)
     expected = {"result.json", MARKER_NAME} | {f"{t}.csv" for t in fresh.bundle.tables}
     if fresh.bundle.log:
-        expected.add(LOG_FOLDER)  # a folder: its files are named by _log_checks
+        expected.add(LOG_FOLDER)  # a folder: its files are named by log_checks
     mode = str(result.get("study", {}).get("verification", "full"))
     if kind in VERIFIED_KINDS and mode != "none":
         expected.add("verification_bins.csv")
@@ -395,134 +393,17 @@ def _certify_kind(d: Path, result: dict, study, kind: str,
     if report_names is not None:
         expected |= set(report_names(result, fresh.bundle.tables))
     else:
-        expected |= _report_files(d)
+        expected |= report_files(d)
     checks += file_set_checks(d, expected)
-    checks += _log_checks(d, fresh.bundle.log)
+    checks += log_checks(d, fresh.bundle.log)
     if kind in VERIFIED_KINDS:
         # the 3-D runs take tens of seconds: a result that already fails is not run again (its
         # recorded status aside: a design recorded as not holding is run to say why)
         if mode == "none" or all(c.ok for c in checks if c.name != "recorded status"):
             checks += _check_3d(d, result)
         else:
-            checks.append(_fail("3-D verification not run: the result already fails the "
+            checks.append(failed("3-D verification not run: the result already fails the "
                                 "checks above"))
-    return checks
-
-
-FOLDERS = ("points", LOG_FOLDER)
-"""Entries of a result folder that are folders, each checked on its own (``points/`` by
-:mod:`.stored_points`, ``log/`` by :func:`_log_checks`)."""
-
-
-def file_set_checks(d: Path, expected: set[str]) -> list[Check]:
-    """The folder's entries must be exactly ``expected``: a missing or an extra one fails,
-    named; each is a regular file, except the folders of :data:`FOLDERS`."""
-    present = {p.name for p in d.iterdir()}
-    out = [_fail(f"file {name}: missing") for name in sorted(expected - present)]
-    out += [_fail(f"file {name}: not a file this result writes")
-            for name in sorted(present - expected - {"points"})]
-    out += [_fail(f"file {name}: not a regular file") for name in sorted(present & expected)
-            if name not in FOLDERS and ((d / name).is_symlink() or not (d / name).is_file())]
-    out.append(Check(f"files of the result ({len(expected)} expected)", float(len(out)), 0.0,
-                     "differences", not out))
-    return out
-
-
-def _log_checks(d: Path, log: dict) -> list[Check]:
-    """``log/``: the search log (IPOPT's iteration history, every stage's wall time). No check
-    can recompute it (it depends on the machine and on re-running the whole search), so it is
-    outside the certified set: the certificate reads none of its numbers, result.json, the
-    other CSVs and the report are computed without it, and it is named as not certified. Its
-    shape is the writer's: a real folder with exactly the files the rebuilt bundle writes,
-    each a regular file (nothing else may hide there)."""
-    folder = d / LOG_FOLDER
-    want = {f"{name}.csv" for name in log}
-    if not want:
-        return []
-    if folder.is_symlink() or not folder.is_dir():
-        return [_fail(f"{LOG_FOLDER}/: missing or not a folder")]
-    present = {p.name for p in folder.iterdir()}
-    bad = [f"{LOG_FOLDER}/{n}: missing" for n in sorted(want - present)]
-    bad += [f"{LOG_FOLDER}/{n}: not a file this result writes" for n in sorted(present - want)]
-    bad += [f"{LOG_FOLDER}/{n}: not a regular file" for n in sorted(want & present)
-            if (folder / n).is_symlink() or not (folder / n).is_file()]
-    checks = [_fail(b) for b in bad]
-    checks.append(Check(f"{LOG_FOLDER}/: the search log's files ({len(want)} expected)",
-                        float(len(bad)), 0.0, "differences", not bad))
-    checks.append(Check(f"NOT CERTIFIED: {LOG_FOLDER}/ ({', '.join(sorted(want))}: the search "
-                        "log, not recomputable; no figure of the result is computed from it)",
-                        0.0, None, "-", True, "README: The certificate"))
-    return checks
-
-
-RUN_NOTES = {"pareto": ("pareto_points_reused",),
-             "control": ("sweep_points_computed", "sweep_points_reused")}
-"""The counts a kind's run adds to result.json's ``run`` block (:attr:`.outcome.StudyOutcome.
-run_notes`)."""
-_VERSION = re.compile(r"\d+(\.\d+)*([.+\-]?[0-9A-Za-z.+\-]*)?")
-_TEXT = re.compile(r"[0-9A-Za-z_.\-]{0,40}")
-
-
-def provenance_checks(result: dict, n_points: int | None = None) -> list[Check]:
-    """result.json's ``run`` (when the run finished, how long it took, on what machine, what it
-    reused) and ``versions`` (the software that wrote the result) are provenance, not figures of
-    the result: no check can recompute them (a re-run is another run), so they are not
-    certified, and the certificate says so in one line. What can be checked is that they are
-    well-formed: exactly the keys the writer writes (:func:`.results.run_info`, the kind's
-    :data:`RUN_NOTES`, :func:`.results.versions`), a finished time in ISO 8601, a finite
-    non-negative wall time, version strings that read as versions, short plain machine names,
-    counts that are integers (a Pareto run reuses at most its ``n_points`` points); anything else
-    fails, named."""
-    import datetime
-
-    from .results import versions
-
-    kind = result.get("kind")
-    bad: list[str] = []
-    run = result.get("run")
-    if not isinstance(run, dict):
-        bad.append("run: missing or not a mapping")
-    else:
-        notes = RUN_NOTES.get(kind, ())
-        want = {"finished_utc", "wall_time_s", "machine", "system", *notes}
-        bad += [f"run.{k}: missing" for k in sorted(want - set(run))]
-        bad += [f"run.{k}: not a field sailopt writes" for k in sorted(set(run) - want)]
-        try:
-            datetime.datetime.fromisoformat(run.get("finished_utc"))
-        except (TypeError, ValueError):
-            if "finished_utc" in run:
-                bad.append("run.finished_utc: not an ISO 8601 time")
-        wall = run.get("wall_time_s")
-        if "wall_time_s" in run and (isinstance(wall, bool) or not isinstance(wall, int | float)
-                                     or not math.isfinite(wall) or wall < 0):
-            bad.append("run.wall_time_s: not a finite non-negative number")
-        for k in ("machine", "system"):
-            if k in run and not (isinstance(run[k], str) and _TEXT.fullmatch(run[k])):
-                bad.append(f"run.{k}: not a short plain name")
-        for k in notes:
-            v = run.get(k)
-            if k in run and (isinstance(v, bool) or not isinstance(v, int) or v < 0
-                             or (n_points is not None and v > n_points)):
-                bad.append(f"run.{k}: not a count of this result's points")
-    ver = result.get("versions")
-    if not isinstance(ver, dict):
-        bad.append("versions: missing or not a mapping")
-    else:
-        want = set(versions())
-        bad += [f"versions.{k}: missing" for k in sorted(want - set(ver))]
-        bad += [f"versions.{k}: not a field sailopt writes" for k in sorted(set(ver) - want)]
-        for k in sorted(want & set(ver)):
-            v = ver[k]
-            ok = isinstance(v, str) and (_VERSION.fullmatch(v) if k in (
-                "sailopt", "casadi", "numpy", "python") else _TEXT.fullmatch(v))
-            if not ok:
-                bad.append(f"versions.{k}: {str(v)[:20]!r} does not read as a version")
-    checks = [_fail(f"provenance: {b}") for b in bad[:12]]
-    checks.append(Check("run and versions well-formed (provenance)", float(len(bad)), 0.0,
-                        "differences", not bad))
-    checks.append(Check("NOT CERTIFIED: run, versions (provenance: when, how long, on what "
-                        "machine and by which software the result was written; checked "
-                        "well-formed only)", 0.0, None, "-", True, "README: The certificate"))
     return checks
 
 
@@ -545,17 +426,6 @@ def recomputed(result_dir: str | Path):
     records = sealed_points(d / "points")[0] if (d / "points").is_dir() else {}
     fresh, _ = _recompute(d, result, study, result["kind"], records)
     return result, fresh, _skipped(result["kind"]), _skipped_tables(result["kind"])
-
-
-def _report_files(d: Path) -> set[str]:
-    """report.md, report.html and the figures report.md shows (figures and reports are
-    presentations of the certified figures, regenerated by ``sailopt report``; their bytes are
-    not compared)."""
-    try:
-        text = (d / "report.md").read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError):
-        text = ""
-    return {"report.md", "report.html", *re.findall(r"\bfig_[A-Za-z0-9_]+\.png", text)}
 
 
 VERIFIED_KINDS = ("design", "pareto")
@@ -614,9 +484,9 @@ def _check_3d(d: Path, result: dict) -> list[Check]:
 
     mode = result["study"].get("verification", "full")
     if mode == "none":
-        return [_fail("not verified in the 3-D model (the study's verification is \"none\")")]
+        return [failed("not verified in the 3-D model (the study's verification is \"none\")")]
     report = _verified(d, mode == "steady")
-    checks = [_fail(f"3-D verification: {r}") for r in report.verdict.reasons]
+    checks = [failed(f"3-D verification: {r}") for r in report.verdict.reasons]
     checks.append(Check(f"holds in the consistent 3-D model (3-D AEP "
                         f"{report.aep_3d_J / 3.6e6:.4g} kWh, design model "
                         f"{report.aep_design_J / 3.6e6:.4g} kWh)",
@@ -624,14 +494,14 @@ def _check_3d(d: Path, result: dict) -> list[Check]:
                         report.holds))
     stored = result.get("verification")
     if not isinstance(stored, dict):
-        return [*checks, _fail("result.json: no 3-D verification recorded")]
+        return [*checks, failed("result.json: no 3-D verification recorded")]
     diffs = tree_differences(json_form(verification_record(report)), stored, "verification")
-    checks += [_fail(x) for x in diffs[:12]]
+    checks += [failed(x) for x in diffs[:12]]
     checks.append(Check("verification record recomputed and compared", float(len(diffs)),
                         0.0, "differences", not diffs))
     diffs = table_differences("verification_bins", (TABLE_HEADER, report.table_rows()),
                               d / "verification_bins.csv")
-    checks += [_fail(x) for x in diffs[:12]]
+    checks += [failed(x) for x in diffs[:12]]
     checks.append(Check("verification_bins.csv recomputed and compared", float(len(diffs)),
                         0.0, "differences", not diffs))
     return checks
@@ -658,7 +528,7 @@ def _rerun(study, kind: str, result: dict, records: dict):
                   for n in sorted(set(records) - set(fresh_points))]
         for n in sorted(set(records) & set(fresh_points)):
             diffs += tree_differences(fresh_points[n], records[n], f"points/{n}")
-        checks += [_fail(x) for x in diffs[:12]]
+        checks += [failed(x) for x in diffs[:12]]
         checks.append(Check(f"points: {len(fresh_points)} recomputed and compared",
                             float(len(diffs)), 0.0, "differences", not diffs))
     return fresh, checks
@@ -698,7 +568,7 @@ def _recompute_pareto(result: dict, study, records: dict):
     from .stored_points import pareto_chains
 
     if not records:
-        return None, [_fail("points/: missing (a Pareto result's designs are its points)")]
+        return None, [failed("points/: missing (a Pareto result's designs are its points)")]
     chains, checks = pareto_chains(study, records)
     if chains is None:
         return None, checks
