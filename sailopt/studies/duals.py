@@ -23,12 +23,11 @@ import scipy.sparse as sp
 
 from ..problems import design as dn
 from ..problems.design.kkt import signed_least_squares
+from ..problems.design.nlp import ACTIVE_TOL
 from .recompute import Check
 
 OBJECTIVE_UNIT = dn.OBJECTIVE_UNITS
 
-ACTIVE_TOL = 1e-3
-"""Rows and bounds within this (scaled, relative above 1) of a bound may carry a multiplier."""
 KKT_TOL = 1e-6
 """Largest stationarity residual and complementarity (scaled NLP) relative to max(1, ‖∇f‖∞)."""
 SENSITIVITY_REL_TOL = 1e-3

@@ -111,9 +111,14 @@ def check_orbit(orbit: dict, terms: TiltTerms, design: Design, spring_stroke_m: 
         minus[i] -= h
         M[:, i] = (_flow(q, law, knots, plus, k)[0][:2]
                    - _flow(q, law, knots, minus, k)[0][:2]) / (2 * h)
-    # the autonomous flow's multipliers: 1 along the orbit and det M (Liouville)
+    # the autonomous flow's multipliers: 1 along the orbit and det M (Liouville); an orbit at
+    # rest is an equilibrium, with no direction along it: both multipliers must be inside
+    eig = np.linalg.eigvals(M)
+    resting = (np.ptp(orbit["tilt_rad"]) <= 1e-9 and np.ptp(orbit["tilt_rate_rad_s"]) <= 1e-9
+               and float(np.max(np.abs(samples[:, 1]))) <= 1e-9)
     mu = float(abs(np.linalg.det(M)))
-    trivial = float(np.min(np.abs(np.linalg.eigvals(M) - 1.0)))
+    trivial = float(np.min(np.abs(eig - 1.0)))
+    radius = float(np.max(np.abs(eig)))
     tag = f"orbit {v:g} m/s"
     tilt = float(np.max(np.abs(samples[:, 0])))
     recorded = float(orbit["mean_power_W"])
@@ -137,10 +142,12 @@ def check_orbit(orbit: dict, terms: TiltTerms, design: Design, spring_stroke_m: 
          power_err <= POWER_REL_TOL * abs(recorded) + 1e-4),
         (f"{tag}: apparent incidence below the stall angle", theta, terms.stall_angle_rad,
          "rad", theta <= terms.stall_angle_rad),
-        (f"{tag}: a Floquet multiplier is 1 (the closed loop is autonomous)", trivial,
-         TRIVIAL_MULTIPLIER_TOL, "-", trivial <= TRIVIAL_MULTIPLIER_TOL),
-        (f"{tag}: nontrivial Floquet multiplier |μ₂| = |det M| (stable cycle)", mu,
-         FLOQUET_MAX, "-", mu < FLOQUET_MAX),
+        *([(f"{tag}: at rest, every multiplier of the equilibrium inside (stable)", radius,
+            FLOQUET_MAX, "-", radius < FLOQUET_MAX)] if resting else [
+            (f"{tag}: a Floquet multiplier is 1 (the closed loop is autonomous)", trivial,
+             TRIVIAL_MULTIPLIER_TOL, "-", trivial <= TRIVIAL_MULTIPLIER_TOL),
+            (f"{tag}: nontrivial Floquet multiplier |μ₂| = |det M| (stable cycle)", mu,
+             FLOQUET_MAX, "-", mu < FLOQUET_MAX)]),
         *([] if orbit.get("floquet_radius_nlp") is None else [
             (f"{tag}: NLP's collocated Floquet radius matches the re-simulated one",
              abs(float(orbit["floquet_radius_nlp"]) - mu), FLOQUET_AGREEMENT, "-",

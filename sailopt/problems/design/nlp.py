@@ -52,6 +52,16 @@ from .spec import (
 )
 
 _CACHE_SIZE = 8
+ACTIVE_TOL = 1e-3
+"""Rows and bounds within this (scaled, relative above 1) of a bound may carry a multiplier: a
+solve's sensitivities and the certificate's KKT re-check (``sailopt.studies.duals``) use the
+same set."""
+
+
+def _near(v, b, tol: float = ACTIVE_TOL):
+    """Mask of the scaled values ``v`` within ``tol`` (relative above 1) of the bounds ``b``."""
+    b = np.asarray(b, dtype=float)
+    return np.isfinite(b) & (np.abs(np.asarray(v) - b) <= tol * np.maximum(1.0, np.abs(b)))
 
 
 def _wrench(force, moment_arm_aero, f_aero, weight_arm, weight):
@@ -347,7 +357,16 @@ class DesignNLP:
         hi = np.array(self.row_bounds(limits)[1]) * self.row_scale
         rows = [(n, float(v), float(a), float(b), un) for n, v, a, b, un in
                 zip(self.row_names, g, lo, hi, self.row_units, strict=True)]
-        sens = self._sensitivities(lam_x, lam_g, lbx, ubx, xs) if status == "optimal" else []
+        if status == "optimal":
+            # an interior-point end leaves μ/slack on rows that do not bind: only rows and
+            # bounds within ACTIVE_TOL of a bound carry a sensitivity (the certificate's set)
+            lbg_s, ubg_s = self.row_bounds(limits)
+            active_g = _near(g / self.row_scale, lbg_s) | _near(g / self.row_scale, ubg_s)
+            active_x = _near(xs, np.asarray(lbx)) | _near(xs, np.asarray(ubx))
+            sens = self._sensitivities(np.where(active_x, lam_x, 0.0),
+                                       np.where(active_g, lam_g, 0.0), lbx, ubx, xs)
+        else:
+            sens = []
         return DesignSolution(status, rs, iters, wall, objective_of(self.spec, x, outs), x,
                               list(self.x_names), lam_x, lam_g, xs, rows, outs, sens,
                               n_sails=self.spec.n_sails, history=history)
@@ -388,7 +407,7 @@ class DesignNLP:
         lbx, ubx = (b / self.x_scale for b in self.x_bounds(bounds))
 
         def near(v, b):
-            return np.isfinite(b) & (np.abs(v - b) <= active_tol * np.maximum(1.0, np.abs(b)))
+            return _near(v, b, active_tol)
 
         return {"grad": grad, "jac": J, "g": g, "x": xs, "g_lower": near(g, lbg),
                 "g_upper": near(g, ubg), "x_lower": near(xs, lbx), "x_upper": near(xs, ubx)}
