@@ -362,7 +362,8 @@ class DesignNLP:
             # bounds within ACTIVE_TOL of a bound carry a sensitivity (the certificate's set)
             lbg_s, ubg_s = self.row_bounds(limits)
             active_g = _near(g / self.row_scale, lbg_s) | _near(g / self.row_scale, ubg_s)
-            active_x = _near(xs, np.asarray(lbx)) | _near(xs, np.asarray(ubx))
+            active_x = (_near(xs, np.asarray(lbx) / self.x_scale)
+                        | _near(xs, np.asarray(ubx) / self.x_scale))
             sens = self._sensitivities(np.where(active_x, lam_x, 0.0),
                                        np.where(active_g, lam_g, 0.0), lbx, ubx, xs)
         else:
