@@ -12,6 +12,8 @@ import time
 from pathlib import Path
 from typing import NamedTuple
 
+import numpy as np
+
 from ..config.loader import parse_study_dict
 from ..config.studies import DesignStudy
 from ..physics import iec_wind, wind
@@ -269,10 +271,42 @@ def _start_mapper(study: DesignStudy, ex: Execution, progress: StartProgress,
         progress.note(f"{spec.n_sails} sail(s): {len(designs)} starts on the Dask workers")
         payloads = [{"study": study_json, "n_sails": spec.n_sails,
                      "design": {k: float(v) for k, v in d.items()}} for d in designs]
-        done = run_points("design-start", payloads, design_start, ex)
+        done = run_points("design-start", payloads, design_start, ex,
+                          accept=_start_accepted(spec, inputs) if ex.resume else None)
         return [dn.DesignSolution.from_dict(r) for r in done.results]
 
     return run
+
+
+START_RECHECK_REL = 1e-9
+"""Relative agreement a stored start's objective and rows must have with the model at its x."""
+
+
+def _start_accepted(spec: dn.DesignSpec, inputs: DesignInputs):
+    """``accept(i, result)`` for ``--resume``: a stored start (its SHA-256 matches, but that is a
+    checksum, not a signature) is reused only where the model evaluated at its stored x gives
+    its objective and every row's value (within :data:`START_RECHECK_REL`); an edited and
+    re-sealed start is computed again, with one line naming it."""
+    nlp = dn.design_nlp(spec)
+
+    def accept(i: int, result: dict) -> bool:
+        try:
+            sol = dn.DesignSolution.from_dict(result)
+            g, outs = nlp.evaluate(np.asarray(sol.x, dtype=float), inputs.site)
+            objective = dn.objective_of(spec, sol.x, outs)
+            ok = (len(sol.rows) == len(g)
+                  and math.isclose(objective, sol.objective_value, rel_tol=START_RECHECK_REL,
+                                   abs_tol=1e-12)
+                  and all(math.isclose(float(v), float(r[1]), rel_tol=START_RECHECK_REL,
+                                       abs_tol=1e-9) for v, r in zip(g, sol.rows, strict=True)))
+        except (KeyError, TypeError, ValueError, IndexError):
+            ok = False
+        if not ok:
+            print(f"sailopt: stored start {i + 1} ({spec.n_sails} sail(s)) does not match the "
+                  "model at its design: computed again", file=sys.stderr)
+        return ok
+
+    return accept
 
 
 def run_design(study: DesignStudy, base_dir: Path | None = None, quiet: bool = False,
