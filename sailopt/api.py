@@ -286,6 +286,12 @@ def check_execution_options(workers: int | None, scheduler: str | None) -> None:
         raise StudyInputError("--workers and --scheduler: give one of them, not both")
 
 
+def _report_tables(bundle) -> dict:
+    """The bundle's certified tables and its search log (``log/<name>`` keys): the report shows
+    the starts' basins from the log, saying it is not certified."""
+    return bundle.tables | {f"log/{name}": table for name, table in bundle.log.items()}
+
+
 def run(study: str | Path | Mapping | StudyCommon, out: str | Path | None = None, *,
         study_path: str | Path | None = None, quiet: bool = True, resume: bool = False,
         workers: int | None = None, scheduler: str | None = None,
@@ -349,7 +355,8 @@ def run(study: str | Path | Mapping | StudyCommon, out: str | Path | None = None
         outcome.bundle.result["run"] = run_info(time.perf_counter() - t0) | outcome.run_notes
         from .reports.document import report_files
 
-        outcome.bundle.files.update(report_files(outcome.bundle.result, outcome.bundle.tables))
+        outcome.bundle.files.update(report_files(outcome.bundle.result,
+                                                 _report_tables(outcome.bundle)))
         written = write_bundle(target, outcome.bundle)
         if study.kind in ("design", "pareto") and outcome.bundle.result.get("status") == "feasible" \
                 and study.verification != "none":
@@ -357,7 +364,7 @@ def run(study: str | Path | Mapping | StudyCommon, out: str | Path | None = None
             # run there (its own control), and the record, report and status say how it held
             _verify_in_3d(outcome, written, quiet, ex)
             outcome.bundle.files.update(report_files(outcome.bundle.result,
-                                                     outcome.bundle.tables))
+                                                     _report_tables(outcome.bundle)))
             written = write_bundle(target, outcome.bundle)
     return _result_of(study, outcome, written)
 

@@ -13,7 +13,7 @@ import html
 import json
 from pathlib import Path
 
-from ..studies.results import atomic_write_text, load_tables, to_json_text
+from ..studies.results import LOG_FOLDER, atomic_write_text, load_tables, to_json_text
 from .headline import (
     HOURS_PER_YEAR,
     KWH_J,
@@ -255,10 +255,43 @@ def figures_for(result: dict, tables: dict) -> dict[str, bytes]:
     return {}
 
 
+def with_search_log_starts(result: dict, tables: dict) -> dict:
+    """``result`` with the kept sail count's starts read from the search log's
+    ``log/starts`` table (``tables`` key), for the report's "starts" headline row: how many
+    starts reached the best basin is the search's record, not a certified figure, and the
+    report says so. Unchanged when result.json has its own record or there is no log."""
+    header_rows = tables.get("log/starts")
+    n_sails = (result.get("design") or {}).get("n_sails")
+    n_sails = n_sails.get("value") if isinstance(n_sails, dict) else None
+    if result.get("kind") != "design" or "starts" in result or not header_rows or n_sails is None:
+        return result
+    header, rows = header_rows
+    starts = []
+    for row in rows:
+        rec = dict(zip(header, row, strict=True))
+        if _as_int(rec.get("n_sails")) != n_sails:
+            continue
+        objective = rec.get("objective")
+        starts.append({"start": _as_int(rec.get("start")), "status": str(rec.get("status")),
+                       "objective": objective if isinstance(objective, float) else None,
+                       "unit": str(rec.get("unit")), "basin": _as_int(rec.get("basin")),
+                       "kept": str(rec.get("kept")) == "True"})
+    return dict(result, starts=starts, starts_source="search log (log/starts.csv), not certified")
+
+
+def _as_int(value):
+    try:
+        return int(float(value))
+    except (TypeError, ValueError):
+        return None
+
+
 def report_files(result: dict, tables: dict) -> dict[str, bytes]:
     """All report files of a result, in memory (written with the rest of the bundle). The result
-    goes through its JSON form first, so a report made now equals one regenerated later."""
-    result = json.loads(to_json_text(result))
+    goes through its JSON form first, so a report made now equals one regenerated later; the
+    starts' basins come from the search log where result.json has none
+    (:func:`with_search_log_starts`)."""
+    result = with_search_log_starts(json.loads(to_json_text(result)), tables)
     figs = figures_for(result, tables)
     files = dict(figs)
     files["report.md"] = report_markdown(result, figs, tables).encode("utf-8")
@@ -283,7 +316,9 @@ def regenerate_report(result_dir: str | Path, out_dir: str | Path | None = None)
                                   "result.json)", str(target))
         target.mkdir(parents=True, exist_ok=True)
     written = []
-    for name, data in report_files(result, load_tables(d)).items():
+    tables = load_tables(d) | {f"log/{name}": table for name, table in
+                               load_tables(d / LOG_FOLDER).items()}
+    for name, data in report_files(result, tables).items():
         path = target / name
         if name.endswith(".png"):
             tmp = path.with_name(f".{name}.tmp")

@@ -244,6 +244,8 @@ def _basin_rows(result: dict) -> list[tuple[str, str, str]]:
     if failed:
         statuses = sorted({str(f.get("status")) for f in failed})
         detail.append(f"{len(failed)} failed ({', '.join(statuses)})")
+    if result.get("starts_source"):
+        detail.append(str(result["starts_source"]))
     return [("starts", f"{best.get('n_starts', '?')} of {b.get('n_starts', '?')} reached the "
              "best basin", "; ".join(detail))]
 
