@@ -9,9 +9,11 @@ well-formed and named as not certified."""
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from sailopt.cli import main
+from sailopt.problems import design as dn
 from tests.result_copies import copy_result as _copy
 from tests.result_copies import edit_result_json as _edit
 
@@ -139,7 +141,8 @@ def test_search_records_and_provenance_edits_fail(design_dir, tmp_path, capsys, 
     d = _copy(design_dir, tmp_path)
     _edit(d, edit)
     rc, out = _check(d, capsys)
-    assert rc == 1 and f"FAIL {text}" in out, [ln for ln in out.splitlines() if "FAIL" in ln]
+    fails = [ln for ln in out.splitlines() if "FAIL" in ln]
+    assert rc == 1 and any(text in ln for ln in fails), fails
 
 
 def test_provenance_is_named_not_certified(design_dir, tmp_path, capsys):
@@ -163,8 +166,9 @@ def periodic_dir(tmp_path_factory):
 
 def test_periodic_sensitivities_recomputed_and_a_tamper_fails(periodic_dir):
     """A periodic design's sensitivities are recomputed as multipliers of its stored design
-    (sparse signed least squares over its active rows, ~1,200 here, no re-solve): the genuine
-    record holds, its largest sensitivity ×1.01 does not."""
+    (sparse signed least squares over its active rows, ~400 here, no re-solve: every equality
+    row of the orbits is among them): the genuine record holds, its largest sensitivity ×1.01
+    does not."""
     from sailopt.config.loader import parse_study_dict
     from sailopt.studies.design_rebuild import rebuilt_x
     from sailopt.studies.duals import kkt_certificate
@@ -173,7 +177,11 @@ def test_periodic_sensitivities_recomputed_and_a_tamper_fails(periodic_dir):
     spec, inputs, x = rebuilt_x(parse_study_dict(r["study"], "result.json study"), r)
     checks, info = kkt_certificate(spec, inputs, x, r["sensitivities"])
     assert all(c.ok for c in checks), [(c.name, c.value, c.note) for c in checks]
-    assert info["residual"] <= 1e-6 and len(info["rows"]) > 500
+    nlp = dn.design_nlp(spec)
+    lo, hi = nlp.row_bounds(inputs.limits)
+    equalities = set(np.flatnonzero(lo == hi))
+    assert info["residual"] <= 1e-6 and equalities <= set(info["rows"].tolist())
+    assert len(info["rows"]) > len(equalities)  # and some limits bind
     tampered = [dict(s) for s in r["sensitivities"]]
     tampered[0]["d_objective_d_limit"] *= 1.01
     checks, _ = kkt_certificate(spec, inputs, x, tampered)
