@@ -53,11 +53,14 @@ def test_design_poses_number_legs_3_to_8_and_the_stages_show_progress(tmp_path, 
     assert result.ok
     assert _legs(_header(tmp_path / "out" / "legs_at_poses.csv"), r"L(\w+)_m") == SEEDS
     err = capsys.readouterr().err
-    starts = [ln for ln in err.splitlines() if ln.startswith("  design: 1 sail(s)")]
-    assert [ln.split(" … ")[0] for ln in starts] == [
+    lines = [ln for ln in err.splitlines() if ln.startswith("  design: 1 sail(s)")]
+    # each start: a line as it begins, its stages live, then its result on a line of its own
+    begun = [ln for ln in lines if ln.endswith(" …")]
+    ended = [ln for ln in lines if "iterations (" in ln]
+    assert [ln.removesuffix(" …") for ln in begun] == [
+        ln.split(": Solve_Succeeded")[0] for ln in ended] == [
         "  design: 1 sail(s), quasi_static model, start 1 of 2",
         "  design: 1 sail(s), quasi_static model, start 2 of 2"]
-    assert all("iterations (" in ln for ln in starts)
     assert "      cold start: " in err
     # quiet: nothing on stderr
     run(study, out=tmp_path / "quiet", quiet=True)
