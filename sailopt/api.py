@@ -496,7 +496,8 @@ class DesignProblem:
         Parameters
         ----------
         n_starts : int, optional
-            Start designs per sail count (default: the study's ``n_starts``).
+            Start designs per sail count (default: the study's ``n_starts``), drawn as the
+            study's ``start_sampling`` says (seeded by its ``start_seed``).
 
         Returns
         -------
@@ -509,7 +510,9 @@ class DesignProblem:
 
         n = self.study.n_starts if n_starts is None else n_starts
         best, sols = dn.best_over_sail_counts(self.specs, self.site, self.limits, self.bounds,
-                                              self.start, n_starts=n)
+                                              self.start, n_starts=n,
+                                              start_sampling=self.study.start_sampling,
+                                              seed=self.study.start_seed)
         shown = best or min(sols, key=lambda s: sum(e for _, e in s.violations()))
         spec = self.specs[[s.n_sails for s in sols].index(shown.n_sails)]
         return DesignSolution(

@@ -62,6 +62,21 @@ def _small_sizing() -> dict:
     return study
 
 
+def test_design_problem_solves_with_the_studys_start_sampling(tmp_path):
+    """DesignProblem.solve draws its starts as the study says: with space-filling starts
+    (seeded) it keeps the design `run` keeps, every value to 1e-12 (the same starts, the same
+    solves)."""
+    from tests.integration.test_design import _study
+
+    study = _study(n_sails=[1], n_starts=3, start_sampling="space_filling", start_seed=7)
+    solution = sailopt.DesignProblem.from_study(study).solve()
+    result = api.run(study, tmp_path / "out")
+    assert solution.ok and result.ok
+    run_values = json.loads((tmp_path / "out" / "result.json").read_text())["design"]
+    for name, value in solution.design.to_values().items():
+        assert value == pytest.approx(run_values[name]["value"], rel=1e-12), name
+
+
 def test_run_without_a_folder_writes_nothing_and_with_one_writes_the_bundle(tmp_path,
                                                                              monkeypatch):
     monkeypatch.chdir(tmp_path)
