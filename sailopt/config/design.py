@@ -8,6 +8,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
+from ..physics.aero_scenarios import NOMINAL_SCENARIO, SCENARIO_NAMES
 from .base import Fraction, Length, NonNegative, Positive, Strict
 from .site import SiteConfig
 
@@ -129,7 +130,9 @@ class DesignModelConfig(Strict):
 
     crest_position: Annotated[float, Field(gt=0, lt=1, allow_inf_nan=False)] = 0.3
     zero_drag_coefficient: NonNegative = 0.05
+    """C_D0 (-) of ``aerodynamics.model: ring_wing`` only (the fitted model's is fitted)."""
     oswald_efficiency: Fraction = 0.8
+    """e (-) of ``aerodynamics.model: ring_wing`` only (the fitted model's is fitted)."""
     sail_areal_mass_kg_m2: Positive = 1.5
     mast_linear_mass_kg_m: Positive = 8.0
     platform_mass_kg: Positive = 40.0
@@ -153,6 +156,74 @@ class DesignModelConfig(Strict):
     blend's onset), where the cycle is insensitive to small model errors."""
     amplitude_probe: Annotated[float, Field(gt=0, lt=1, allow_inf_nan=False)] = 0.95
     """ρ (-): the lower amplitude ratio of the stability margin's secant."""
+
+
+class AeroModelChoice(Strict):
+    """The sail's aerodynamic model, the same in the design model, the certificate and the 3-D
+    verification: ``model`` "fitted" (:class:`~sailopt.physics.aero.FittedRingWingAero`, fitted
+    to published disc- and ring-wing measurements, ``docs/aero_fit.md``) or "ring_wing" (the
+    seeds' placeholder ring-wing model of the results before issue 19: stall at β_M, the
+    constants ``model.zero_drag_coefficient`` and ``model.oswald_efficiency``); ``stall_model``
+    "data" (the fitted model's stall onset beyond the data, 45°) or "seed" (the seeds' geometric
+    flow-breakdown angle β_M = atan(h/(2(r + s))), seed 001 §3; the ring_wing model's only
+    one)."""
+
+    model: Literal["fitted", "ring_wing"] = "fitted"
+    stall_model: Literal["data", "seed"] = "data"
+
+    @model_validator(mode="after")
+    def _ring_wing_stalls_at_beta_m(self):
+        if self.model == "ring_wing" and self.stall_model != "seed":
+            raise ValueError("stall_model: the ring_wing model stalls at the seeds' β_M: give "
+                             "stall_model: seed (the 'data' stall model is the fitted model's)")
+        return self
+
+
+class DesignAeroConfig(AeroModelChoice):
+    """The sail's aerodynamics of a design study (:class:`AeroModelChoice`) and its named
+    scenarios (:mod:`sailopt.physics.aero_scenarios`: the spread between the data sets and the
+    disc-wing fit's confidence band; fitted model only). ``scenarios``: the scenarios every
+    result reports its AEP under (the design's hardware fixed, each scenario's schedule
+    re-optimised); null: all of them with the fitted model, none with ring_wing; it must hold
+    ``disc_wing``, the fitted model's nominal constants, which the design's own schedule and
+    the 3-D verification use. ``objective``: "nominal" optimises the design for the nominal
+    constants; "expected" for the mean AEP over ``scenarios`` (equally likely) and
+    "worst_case" for the least (smooth minima of width ``worst_case_smoothing_J``), in one
+    NLP with a copy of each bin's cycle per scenario and the hardware shared (quasi-static
+    power model only)."""
+
+    scenarios: Annotated[list[Literal[SCENARIO_NAMES]], Field(min_length=1, max_length=8)] \
+        | None = None
+    objective: Literal["nominal", "expected", "worst_case"] = "nominal"
+    worst_case_smoothing_J: Annotated[float, Field(gt=0, le=1e9, allow_inf_nan=False)] = 1e4
+    """τ (J) of the smooth minima of the worst-case objective (a chain of
+    min(a, b) − τ ln(1 + e^{−|a − b|/τ})): at most (n − 1) τ ln 2 below the least scenario AEP
+    (1e4 J = 2.8e-3 kWh)."""
+
+    @model_validator(mode="after")
+    def _scenarios(self):
+        if self.model == "ring_wing":
+            if self.scenarios:
+                raise ValueError("scenarios: the named scenarios are sets of the fitted model's "
+                                 "constants: give model: fitted, or leave scenarios out")
+            if self.objective != "nominal":
+                raise ValueError(f"objective: {self.objective} optimises over the fitted "
+                                 "model's scenarios: give model: fitted")
+            return self
+        if self.scenarios is not None:
+            if len(set(self.scenarios)) != len(self.scenarios):
+                raise ValueError("scenarios: each scenario at most once")
+            if NOMINAL_SCENARIO not in self.scenarios:
+                raise ValueError(f"scenarios must include {NOMINAL_SCENARIO!r}, the nominal "
+                                 "constants the design's schedule and its 3-D verification use")
+        return self
+
+    def scenario_names(self) -> tuple[str, ...]:
+        """The scenarios reported (the nominal one first), as the study gives them."""
+        if self.model == "ring_wing":
+            return ()
+        names = SCENARIO_NAMES if self.scenarios is None else tuple(self.scenarios)
+        return (NOMINAL_SCENARIO, *(n for n in names if n != NOMINAL_SCENARIO))
 
 
 class PeriodicModelConfig(Strict):
@@ -230,6 +301,20 @@ class DesignStudyFields(Strict):
     start: DesignStart = DesignStart()
     limits: DesignLimits = DesignLimits()
     model: DesignModelConfig = DesignModelConfig()
+    aerodynamics: DesignAeroConfig = DesignAeroConfig()
+    """The sail's aerodynamic model (default: fitted to measurements, data stall model), its
+    named scenarios and whether the design is optimised for the nominal, expected or
+    worst-case AEP over them."""
+
+    @model_validator(mode="after")
+    def _aero(self):
+        aero = self.aerodynamics
+        if aero.objective != "nominal" and self.power_model == "periodic":
+            raise ValueError(f"aerodynamics.objective: {aero.objective} needs a copy of every "
+                             "bin's cycle per scenario, which the periodic power model cannot "
+                             "solve in a study's time: use power_model: quasi_static or "
+                             "objective: nominal")
+        return self
 
     @model_validator(mode="after")
     def _sampling(self):

@@ -8,7 +8,7 @@ from typing import Annotated, Literal
 from pydantic import Field, model_serializer, model_validator
 
 from .base import Finite, Fraction, Length, NonNegative, Positive, Strict
-from .design import DesignModelConfig
+from .design import AeroModelChoice, DesignModelConfig
 from .site import SiteConfig
 from .station import AeroConfig, PlatformConfig
 
@@ -212,6 +212,9 @@ class DesignStationConfig(Strict):
     source: str = Field(default="", max_length=400)
     design: StationDesignValues | None = None
     model: DesignModelConfig = DesignModelConfig()
+    aerodynamics: AeroModelChoice = AeroModelChoice()
+    """The sail's aerodynamic model (the design study's ``aerodynamics.model`` and
+    ``stall_model``)."""
     schedule: StationScheduleConfig | None = None
     windage_rate_max_per_s: Positive | None = None
     actuator_time_constant_s: Annotated[float, Field(gt=0, le=10, allow_inf_nan=False)] = 0.05
@@ -223,6 +226,8 @@ class DesignStationConfig(Strict):
                              "leg_force_rating_N") if getattr(self, n) is not None]
         if self.model != DesignModelConfig():
             given.append("model")
+        if self.aerodynamics != AeroModelChoice():
+            given.append("aerodynamics")
         if self.from_design is not None:
             if given:
                 raise ValueError(f"from_design reads the whole station: leave out {given[0]}")

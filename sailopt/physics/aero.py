@@ -373,6 +373,64 @@ class FittedRingWingAero:
         return c_lift, c_drag
 
 
+FITTED_AERO_CONSTANTS = ("lift_slope_factor", "vortex_lift_coefficient",
+                         "zero_lift_drag_coefficient", "oswald_efficiency",
+                         "normal_force_coefficient", "data_stall_angle_rad", "stall_width_rad")
+"""The constants of :class:`FittedAeroConstants` (the fitted model's constants a design depends on,
+each a possible CasADi parameter of the design NLP: its parametric sensitivities)."""
+
+FITTED_AERO_UNITS = MappingProxyType({"lift_slope_factor": "-", "vortex_lift_coefficient": "-",
+                                      "zero_lift_drag_coefficient": "-", "oswald_efficiency": "-",
+                                      "normal_force_coefficient": "-",
+                                      "data_stall_angle_rad": "rad", "stall_width_rad": "rad"})
+
+
+@dataclass(frozen=True)
+class FittedAeroConstants:
+    """The constants of the sail's fitted model (:class:`FittedRingWingAero`) that do not follow
+    from the design's geometry: lift-slope factor k_L (-), vortex-lift constant K_v (-), zero-lift
+    drag C_D0 (-), span efficiency e (-), post-stall normal force C_N,90 (-), the data stall
+    model's onset β_s (rad) and the stall width w (rad). Defaults: the disc-wing fit
+    (:data:`FITTED_CONSTANTS` ``potts_crowther_2002_frisbee``), Hoerner's disc and the named
+    assumptions :data:`DATA_STALL_ANGLE_RAD`, :data:`SAIL_STALL_WIDTH_RAD`. Any field may be a
+    CasADi symbol (the design NLP's parametric sensitivities); numbers are validated."""
+
+    lift_slope_factor: object = FITTED_CONSTANTS["potts_crowther_2002_frisbee"]["lift_slope_factor"]
+    vortex_lift_coefficient: object = FITTED_CONSTANTS["potts_crowther_2002_frisbee"][
+        "vortex_lift_coefficient"]
+    zero_lift_drag_coefficient: object = FITTED_CONSTANTS["potts_crowther_2002_frisbee"][
+        "zero_lift_drag_coefficient"]
+    oswald_efficiency: object = FITTED_CONSTANTS["potts_crowther_2002_frisbee"]["oswald_efficiency"]
+    normal_force_coefficient: object = HOERNER_DISC_NORMAL_DRAG
+    data_stall_angle_rad: object = DATA_STALL_ANGLE_RAD
+    stall_width_rad: object = SAIL_STALL_WIDTH_RAD
+
+    def __post_init__(self):
+        if self.symbolic:
+            return
+        # the model's own checks, at a valid geometry (the disc planform)
+        self.model(4.0 / math.pi, self.data_stall_angle_rad)
+
+    @property
+    def symbolic(self) -> bool:
+        """True when any constant is a CasADi symbol."""
+        return bk.is_symbolic(*(getattr(self, f) for f in FITTED_AERO_CONSTANTS))
+
+    def values(self) -> dict:
+        """Name → value of every constant (:data:`FITTED_AERO_CONSTANTS` order)."""
+        return {name: getattr(self, name) for name in FITTED_AERO_CONSTANTS}
+
+    def model(self, aspect_ratio, stall_angle_rad) -> FittedRingWingAero:
+        """The fitted model at an aspect ratio (-) and stall angle (rad), numbers or symbols."""
+        return FittedRingWingAero(
+            aspect_ratio=aspect_ratio, stall_angle_rad=stall_angle_rad,
+            stall_width_rad=self.stall_width_rad, lift_slope_factor=self.lift_slope_factor,
+            vortex_lift_coefficient=self.vortex_lift_coefficient,
+            zero_lift_drag_coefficient=self.zero_lift_drag_coefficient,
+            oswald_efficiency=self.oswald_efficiency,
+            normal_force_coefficient=self.normal_force_coefficient)
+
+
 def fitted_ring_wing(aspect_ratio, stall_angle_rad) -> FittedRingWingAero:
     """The fitted model at an aspect ratio (-) and stall angle (rad), either possibly symbols: the
     drop-in for ``ModelConstants.ring_wing(aspect_ratio, stall_angle_rad)``.

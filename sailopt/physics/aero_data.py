@@ -295,3 +295,73 @@ def fit(name: str) -> FitResult:
     return FitResult(name, MappingProxyType(dict(spec.fixed) | parameters), names, model,
                      bool(solution.success), str(solution.message),
                      tuple(data_set_error(model, d, limit) for d in datasets))
+
+
+# --- the fit's confidence band (issue 19, item 4) ----------------------------------------------
+
+BAND_CONSTANTS = ("lift_slope_factor", "vortex_lift_coefficient", "zero_lift_drag_coefficient",
+                  "oswald_efficiency")
+"""The attached-flow constants a confidence-band scenario moves (the other free parameter of the
+disc fit, its zero-lift incidence, describes the disc's camber, which the sail does not have)."""
+
+
+def fit_covariance(name: str):
+    """(free parameter names, fitted values, covariance) of the :data:`FIT_SPECS` fit ``name``:
+    the linearised least-squares covariance s² (JᵀJ)⁻¹ with s² = |r|²/(n − p) the residual
+    variance and J the residuals' Jacobian at the fit (central differences, step 1e-6 of each
+    value's magnitude, at least 1e-6)."""
+    result = fit(name)
+    spec = FIT_SPECS[name]
+    names = result.free
+    x = np.array([result.parameters[n] for n in names])
+    datasets = [load_dataset(n) for n in spec.datasets]
+    limit = spec.max_incidence_deg
+    columns = [(_points(d, "c_lift", limit), _points(d, "c_drag", limit)) for d in datasets]
+
+    def residuals(v):
+        model = model_with(spec, dict(zip(names, v, strict=True)))
+        parts = []
+        for (t_l, v_l, _), (t_d, v_d, _) in columns:
+            parts += [np.asarray(model.coefficients(t_l)[0]) - v_l,
+                      np.asarray(model.coefficients(t_d)[1]) - v_d]
+        return np.concatenate(parts)
+
+    r = residuals(x)
+    jac = np.zeros((r.size, x.size))
+    for i in range(x.size):
+        h = 1e-6 * max(1.0, abs(x[i]))
+        step = np.zeros(x.size)
+        step[i] = h
+        jac[:, i] = (residuals(x + step) - residuals(x - step)) / (2.0 * h)
+    s2 = float(r @ r) / max(r.size - x.size, 1)
+    return names, x, s2 * np.linalg.inv(jac.T @ jac)
+
+
+def confidence_band_constants(name: str, n_sigma: float, incidence_rad: float,
+                              aspect_ratio: float) -> dict[str, float]:
+    """The constants :data:`BAND_CONSTANTS` of the fit ``name`` moved to the edge of its
+    linearised confidence band of the lift-to-drag ratio c_L/c_D at ``incidence_rad`` (rad) for
+    a wing of ``aspect_ratio`` (-): p = p̂ + n C∇f / σ_f with σ_f = √(∇fᵀ C ∇f), the point of
+    the covariance ellipsoid (C of :func:`fit_covariance`, restricted to those constants) where
+    f = c_L/c_D moves by n = ``n_sigma`` (signed) of its own standard deviation σ_f (to first
+    order); the zero-lift incidence is 0 as in the sail's model."""
+    names, x, cov = fit_covariance(name)
+    idx = [names.index(n) for n in BAND_CONSTANTS]
+    p0, c = x[idx], cov[np.ix_(idx, idx)]
+    spec = FIT_SPECS[name]
+
+    def ratio(p):
+        model = FittedRingWingAero(aspect_ratio=aspect_ratio, **(
+            {k: v for k, v in spec.fixed.items() if k not in ("zero_lift_incidence_rad",)}
+            | dict(zip(BAND_CONSTANTS, (float(v) for v in p), strict=True))))
+        cl, cd = model.coefficients(incidence_rad)
+        return float(cl) / float(cd)
+
+    grad = np.zeros(p0.size)
+    for i in range(p0.size):
+        step = np.zeros(p0.size)
+        step[i] = 1e-6
+        grad[i] = (ratio(p0 + step) - ratio(p0 - step)) / 2e-6
+    sigma = math.sqrt(float(grad @ c @ grad))
+    p = p0 + n_sigma * (c @ grad) / sigma
+    return dict(zip(BAND_CONSTANTS, (float(v) for v in p), strict=True))

@@ -22,7 +22,7 @@ import numpy as np
 from sailopt import backend as bk
 from sailopt.physics import platform as pf
 from sailopt.physics import sail as sailmod
-from sailopt.physics.aero import RingWingAero
+from sailopt.physics.aero import FittedRingWingAero, RingWingAero
 from sailopt.physics.body import GRAVITY_M_S2, MassProperties
 from sailopt.physics.dynamics import StationModel
 from sailopt.physics.legs import LegModel
@@ -354,15 +354,27 @@ class Design:
         return breakdown_angle_rad(self.outer_diameter_m, self.inner_diameter_m,
                                    self.section_height_m, self.constants.crest_position)
 
-    def aero(self) -> RingWingAero:
-        """The sails' ring-wing model (planform area) with the design's AR and β_M.
+    def stall_angle_rad(self):
+        """The stall angle of the design's aerodynamic model (rad): β_M under the seeds' stall
+        model, the data stall model's onset otherwise (:meth:`ModelConstants.stall_angle_rad`).
 
         Returns
         -------
-        RingWingAero
+        float or SX/MX
+            The stall angle in rad.
+        """
+        return self.constants.stall_angle_rad(self.breakdown_angle_rad())
+
+    def aero(self) -> RingWingAero | FittedRingWingAero:
+        """The sails' aerodynamic model (planform area) with the design's AR and stall angle
+        (:meth:`ModelConstants.ring_wing`: the ring-wing or the fitted model).
+
+        Returns
+        -------
+        RingWingAero or FittedRingWingAero
             The aerodynamic model.
         """
-        return self.constants.ring_wing(self.aspect_ratio(), self.breakdown_angle_rad())
+        return self.constants.ring_wing(self.aspect_ratio(), self.stall_angle_rad())
 
     def mass_properties(self) -> StationMass:
         """Moving mass, mass-centre height and inertia of the station.
@@ -411,7 +423,7 @@ class Design:
         k = self.constants
         area = self.planform_area_m2()
         ar = self.aspect_ratio()
-        beta_m = self.breakdown_angle_rad()
+        beta_m = self.stall_angle_rad()
         mass = self.mass_properties()
         geom = self.platform()
         K_rest = None

@@ -74,7 +74,13 @@ import numpy as np
 
 from sailopt import backend as bk
 from sailopt.physics import sail as sailmod
-from sailopt.physics.aero import FLAT_PLATE_NORMAL_DRAG, RingWingAero
+from sailopt.physics.aero import (
+    FLAT_PLATE_NORMAL_DRAG,
+    STALL_MODELS,
+    FittedAeroConstants,
+    FittedRingWingAero,
+    RingWingAero,
+)
 from sailopt.physics.body import GRAVITY_M_S2
 from sailopt.physics.platform import (
     DEFAULT_HOME_YAW_RAD,
@@ -135,9 +141,26 @@ class ModelConstants:
     guard_width_rad: float = 0.0005
     stall_onset_widths: float = 1.0
     phase_smoothing_rad: float = 0.0035
+    aero_model: str = "ring_wing"
+    stall_model: str = "seed"
+    fitted_aero: FittedAeroConstants = FittedAeroConstants()
 
     def __post_init__(self):
+        if self.aero_model not in AERO_MODELS:
+            raise ValueError(f"ModelConstants.aero_model must be one of {AERO_MODELS}, got "
+                             f"{self.aero_model!r}")
+        if self.stall_model not in STALL_MODELS:
+            raise ValueError(f"ModelConstants.stall_model must be one of {STALL_MODELS}, got "
+                             f"{self.stall_model!r}")
+        if self.aero_model == "ring_wing" and self.stall_model != "seed":
+            raise ValueError("ModelConstants.stall_model: the ring_wing model stalls at the "
+                             "seeds' β_M ('seed'); the 'data' stall model is the fitted model's")
+        if not isinstance(self.fitted_aero, FittedAeroConstants):
+            raise ValueError(f"ModelConstants.fitted_aero must be FittedAeroConstants, got "
+                             f"{self.fitted_aero!r}")
         for name, value in self.__dict__.items():
+            if name in _NON_NUMERIC:
+                continue
             if not (isinstance(value, int | float) and math.isfinite(value)):
                 raise ValueError(f"ModelConstants.{name} must be a finite number, got {value!r}")
             if name != "home_yaw_rad" and value < 0:
@@ -154,9 +177,15 @@ class ModelConstants:
         if not 0.0 < self.crest_position < 1.0:
             raise ValueError(f"crest_position must lie in (0, 1), got {self.crest_position!r}")
 
-    def ring_wing(self, aspect_ratio, stall_angle_rad) -> RingWingAero:
-        """The ring-wing model with these constants at an aspect ratio and stall angle (rad)
-        that may be CasADi symbols."""
+    def ring_wing(self, aspect_ratio, stall_angle_rad) -> RingWingAero | FittedRingWingAero:
+        """The sail's aerodynamic model at an aspect ratio (-) and stall angle (rad) that may be
+        CasADi symbols: the one hook every design model, the certificate and the 3-D
+        verification call. ``aero_model`` "ring_wing": :class:`RingWingAero` with these
+        constants (the seeds' placeholders); "fitted": :class:`FittedRingWingAero` with the
+        constants of :attr:`fitted_aero` (fitted to published measurements, issue 19). The
+        stall angle passed is :meth:`stall_angle_rad` of the design's β_M."""
+        if self.aero_model == "fitted":
+            return self.fitted_aero.model(aspect_ratio, stall_angle_rad)
         return RingWingAero(aspect_ratio=aspect_ratio,
                             zero_lift_drag_coefficient=self.zero_lift_drag_coefficient,
                             oswald_efficiency=self.oswald_efficiency,
@@ -164,6 +193,28 @@ class ModelConstants:
                             post_stall_lift_fraction=self.post_stall_lift_fraction,
                             post_stall_base_drag_coefficient=self.post_stall_base_drag_coefficient,
                             normal_drag_coefficient=self.normal_drag_coefficient)
+
+    def stall_angle_rad(self, breakdown_angle_rad):
+        """The stall angle (rad) of the aerodynamic model for a profile of flow-breakdown angle
+        β_M (rad, float or CasADi): β_M itself under the seeds' stall model ("seed"), the data
+        stall model's onset :attr:`FittedAeroConstants.data_stall_angle_rad` under "data"."""
+        if self.stall_model == "data":
+            return self.fitted_aero.data_stall_angle_rad
+        return breakdown_angle_rad
+
+    @property
+    def aero_stall_width_rad(self):
+        """The stall blend's width w (rad) of the aerodynamic model in use."""
+        if self.aero_model == "fitted":
+            return self.fitted_aero.stall_width_rad
+        return self.stall_width_rad
+
+
+AERO_MODELS = ("ring_wing", "fitted")
+"""Aerodynamic models of :class:`ModelConstants`: "ring_wing" (:class:`RingWingAero`, stall at
+the seeds' β_M, placeholder constants; the model of the results before issue 19) and "fitted"
+(:class:`FittedRingWingAero`, fitted to published measurements)."""
+_NON_NUMERIC = ("aero_model", "stall_model", "fitted_aero")
 
 
 # --- sail, wind and the tilt's leg rates --------------------------------------------------

@@ -211,6 +211,20 @@ def _design_headline(result: dict) -> list[tuple[str, str, str]]:
                          format_number(aep / (rated * HOURS_PER_YEAR * 3600.0), ".3f"),
                          "AEP / (rated power · 8760 h)"))
     rows += _basin_rows(result)
+    aero = result.get("aerodynamics")
+    if isinstance(aero, dict):
+        if "aep_over_scenarios" in k:
+            rows.insert(2, ("AEP, nominal aerodynamics",
+                            _energy(k.get("aep_nominal_J")),
+                            f"the design model's AEP above is the {k['aep_over_scenarios']} "
+                            "one over the aerodynamic scenarios"))
+        worst = aero.get("worst_case_aep_J")
+        rows.append(("AEP, worst aerodynamic scenario",
+                     _energy(worst) if worst is not None else str(next(
+                         (e.get("status") for e in aero.get("scenarios", [])
+                          if e.get("name") == aero.get("worst_case_scenario")), "–")),
+                     f"{aero.get('worst_case_scenario', '?')}; hardware fixed, schedule "
+                     "re-optimised (table below)"))
     rows += [("cost proxy", format_number(k.get("cost_proxy")), "cost units"),
              ("sails", format_value(_q(result, "design", "n_sails", "value")), ""),
              ("peak leg force", f"{format_number(k.get('peak_leg_force_N'), ',.4g')} N",

@@ -105,6 +105,48 @@ def _aep_bin_rows(result: dict, tables: dict) -> list[list[str]] | None:
     return out
 
 
+def aero_tables(result: dict) -> list[tuple]:
+    """(title, header, rows, note) of a design's AEP under each named aerodynamic scenario and
+    its sensitivity to each constant of the fitted model (none for the ring_wing model)."""
+    aero = result.get("aerodynamics")
+    if not isinstance(aero, dict):
+        return []
+    out = []
+    rows = []
+    for e in aero.get("scenarios", []):
+        consts = e.get("constants", {})
+        aep = e.get("aep_kWh")
+        rows.append([e.get("name", "?"), "–" if aep is None else format_number(aep, ",.4g"),
+                     str(e.get("status", "?")),
+                     format_number(e.get("static_overload_N") or 0.0, ",.4g"),
+                     *(format_number(consts.get(k), ".4g") for k in (
+                         "lift_slope_factor", "vortex_lift_coefficient",
+                         "zero_lift_drag_coefficient", "oswald_efficiency")),
+                     e.get("description", "")])
+    exp, worst = aero.get("expected_aep_J"), aero.get("worst_case_aep_J")
+    note = (f"{aero.get('basis', '')}; expected (equally likely) "
+            f"{'–' if exp is None else format_number(exp / KWH_J, ',.4g') + ' kWh'}, worst case "
+            f"{'–' if worst is None else format_number(worst / KWH_J, ',.4g') + ' kWh'} "
+            f"({aero.get('worst_case_scenario', '?')}); design optimised for the "
+            f"{aero.get('objective', '?')} AEP; static overload: the scenario's pose loads "
+            "beyond the design's static leg-force envelope (no schedule changes them)")
+    out.append(("AEP per aerodynamic scenario (fitted model: "
+                f"{aero.get('stall_model', '?')} stall model)",
+                ["scenario", "AEP kWh", "status", "static overload N", "k_L", "K_v", "C_D0",
+                 "e", "what"], rows, note))
+    sens = result.get("aero_sensitivities") or []
+    if sens:
+        out.append(("Sensitivity of the objective to each aerodynamic constant",
+                    ["constant", "value", "d objective / d constant", "unit", "elasticity"],
+                    [[r.get("constant", "?"), format_number(r.get("value"), ".6g"),
+                      format_number(r.get("d_objective_d_constant"), ".4g"), r.get("unit", ""),
+                      "–" if r.get("elasticity") is None
+                      else format_number(r["elasticity"], ".3g")] for r in sens],
+                    "∂L/∂c at the optimum from the NLP's multipliers (envelope theorem: the "
+                    "optimum's change, the whole design re-optimised); elasticity (c/AEP) dAEP/dc"))
+    return out
+
+
 def folded_tables(result: dict, tables: dict | None = None):
     """(title, header, rows, note) of every full table, folded in the report.
 
@@ -148,6 +190,7 @@ def folded_tables(result: dict, tables: dict | None = None):
         out.append(("AEP per wind bin (IEC 61400-12-1 method of bins)",
                     ["wind speed m/s", "probability", "hours per year h", "power W", "AEP kWh"],
                     bins, "probability: the fraction of the year the bin's power counts for"))
+    out += aero_tables(result)
     from .verification_plots import TABLE_HEADER, verification_rows
 
     ver_rows = verification_rows(result)

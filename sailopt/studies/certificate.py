@@ -538,7 +538,12 @@ def _recompute_design(d: Path, result: dict, study):
     """The design rebuilt from its stored values, every figure rebuilt from it, and the
     optimum re-solved: a KKT point of the current model stays put (objective to 1e-6)."""
     from .design import design_outcome
-    from .design_rebuild import kkt_resolve, rebuilt_solution, solver_records
+    from .design_rebuild import (
+        aero_sensitivity_checks,
+        kkt_resolve,
+        rebuilt_solution,
+        solver_records,
+    )
     from .duals import kkt_certificate
 
     spec, inputs, sol, sols = rebuilt_solution(study, result)
@@ -559,6 +564,9 @@ def _recompute_design(d: Path, result: dict, study):
         checks.append(Check(f"KKT point of the current model: IPOPT from the stored design "
                             f"({again.return_status}, {again.iterations} iterations)", err,
                             1e-6, "relative objective change", again.ok and err <= 1e-6))
+        checks += aero_sensitivity_checks(result, spec, inputs, again)
+    else:
+        checks += aero_sensitivity_checks(result, spec, inputs, None)
     return fresh, checks
 
 

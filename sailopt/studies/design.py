@@ -16,11 +16,12 @@ import numpy as np
 
 from ..config.loader import parse_study_dict
 from ..config.studies import DesignStudy
-from ..physics import iec_wind, wind
+from ..physics import aero_scenarios, iec_wind, wind
 from ..physics import platform as pf
 from ..physics.station import DESIGN_UNITS, Design, ModelConstants
 from ..problems import design as dn
 from ..problems.audit import audit_power, audit_summary, format_audit
+from ..problems.design import scenarios
 from ..problems.design.starts import basin_summary
 from . import build
 from . import design_orbits as do
@@ -50,7 +51,8 @@ def model_constants(study: DesignStudy) -> ModelConstants:
             cost_per_area_m2=m.cost_per_area_m2, cost_per_mass_kg=m.cost_per_mass_kg,
             cost_per_leg_kJ=m.cost_per_leg_kJ, verification_margin=m.verification_margin,
             stability_margin=m.stability_margin, amplitude_probe=m.amplitude_probe,
-            stall_onset_widths=m.stall_onset_widths)
+            stall_onset_widths=m.stall_onset_widths, aero_model=study.aerodynamics.model,
+            stall_model=study.aerodynamics.stall_model)
 
 
 class DesignInputs(NamedTuple):
@@ -76,7 +78,10 @@ def problem_inputs(study: DesignStudy) -> DesignInputs:
                            power_model=study.power_model,
                            n_intervals=study.periodic.n_intervals, degree=study.periodic.degree,
                            node_margin=study.periodic.node_margin,
-                           floquet_radius=study.periodic.floquet_radius_max)
+                           floquet_radius=study.periodic.floquet_radius_max,
+                           aero_scenarios=study.aerodynamics.scenario_names(),
+                           aero_objective=study.aerodynamics.objective,
+                           worst_case_smoothing_J=study.aerodynamics.worst_case_smoothing_J)
              for n in sorted(set(study.n_sails))]
     if site.wind.distribution == "rayleigh":
         dist = (site.wind.mean_m_s, 0.0)
@@ -170,6 +175,96 @@ def solution_constraints(sol: dn.DesignSolution, spec: dn.DesignSpec) -> list[di
                        None if not math.isfinite(hi) else hi, un, tol=1e-6,
                        abs_tol=1e-6 * float(sc))
             for n, v, lo, hi, un, sc in do.folded_rows(sol.rows, row_scale)]
+
+
+STATIC_LOAD_ROWS = "pose "
+"""Prefix of the rows of the static leg-force envelope and leg lengths at the sampled poses: the
+design's hardware against the aerodynamic loads of the operating wind, which no schedule can
+change."""
+
+
+def _scenario_overload(sspec: dn.DesignSpec, inputs: DesignInputs, values: dict) -> float:
+    """The largest excess (row units, N) of a scenario's static pose loads over the design's
+    hardware (its static leg-force envelope and leg-length window at the sampled poses): the
+    rows of :data:`STATIC_LOAD_ROWS` evaluated at the design values under the scenario's
+    constants, beyond their bounds by more than IPOPT's tolerance (1e-6 of each row's scale);
+    0 when the hardware carries them."""
+    nlp = dn.design_nlp(sspec)
+    x = nlp.layout.with_values(np.zeros(len(nlp.layout)), values)
+    g, _ = nlp.evaluate(x, inputs.site)
+    lo, hi = nlp.row_bounds(inputs.limits)
+    excess = 0.0
+    for name, v, a, b, sc in zip(nlp.row_names, g, lo * nlp.row_scale, hi * nlp.row_scale,
+                                 nlp.row_scale, strict=True):
+        if name.startswith(STATIC_LOAD_ROWS):
+            over = max(float(a) - float(v), float(v) - float(b), 0.0)
+            if over > 1e-6 * float(sc):
+                excess = max(excess, over)
+    return excess
+
+
+def aero_scenarios_record(study: DesignStudy, spec: dn.DesignSpec, sol: dn.DesignSolution):
+    """(record, table rows) of the design under every named aerodynamic scenario of the study
+    (:mod:`sailopt.problems.design.scenarios`), or (None, []) for the ring_wing model (which
+    has none). Per scenario: its constants; whether the design's hardware carries its static
+    pose loads (the static leg-force envelope, no schedule changes them: else
+    ``hardware_overloaded`` with the excess in N); then the quasi-static schedule re-optimised
+    with the hardware fixed, its IPOPT status, AEP and per-bin power. The expected AEP (the
+    scenarios equally likely) and the worst case over them (null where a scenario has no
+    converged AEP: the design does not work there). A function of the design values alone."""
+    names = study.aerodynamics.scenario_names()
+    if not names:
+        return None, []
+    inputs = problem_inputs(study)
+    values = {n: sol.value(n) for n in dn.DESIGN_NAMES}
+    entries, powers = [], []
+    for name in names:
+        sspec = scenarios.scenario_spec(spec, name)
+        sc = aero_scenarios.scenario(name)
+        entry = {"name": name, "description": sc.description,
+                 "constants": dict(sc.constants), "static_overload_N": 0.0}
+        overload = _scenario_overload(sspec, inputs, values)
+        if overload > 0.0:
+            entry |= {"status": "hardware_overloaded", "static_overload_N": overload,
+                      "aep_J": None, "aep_kWh": None}
+            powers.append(None)
+        else:
+            end = scenarios.scenario_solution(spec, name, inputs.site, inputs.limits,
+                                              inputs.bounds, sol.x)
+            aep = float(end.outputs["aep_J"]) if end.ok else None
+            entry |= {"status": end.status if end.ok else f"{end.status}: {end.return_status}",
+                      "aep_J": aep, "aep_kWh": None if aep is None else aep / _KWH_J}
+            powers.append([float(p) for p in end.outputs["power_W"]] if end.ok else None)
+        entries.append(entry)
+    aeps = [e["aep_J"] for e in entries]
+    complete = all(a is not None for a in aeps)
+    worst = (min(range(len(aeps)), key=lambda i: aeps[i]) if complete
+             else next(i for i, a in enumerate(aeps) if a is None))
+    record = {
+        "model": study.aerodynamics.model, "stall_model": study.aerodynamics.stall_model,
+        "objective": study.aerodynamics.objective,
+        "basis": ("quasi-static model of the design's hardware (a periodic design's schedule "
+                  "re-optimised in its quasi-static twin)" if spec.periodic else
+                  "quasi-static design model, the design's hardware fixed"),
+        "scenarios": entries,
+        "expected_aep_J": float(np.mean(aeps)) if complete else None,
+        "worst_case_aep_J": aeps[worst] if complete else None,
+        "worst_case_scenario": names[worst]}
+    rows = [[v, *(None if p is None else p[j] for p in powers)]
+            for j, v in enumerate(spec.bin_speeds_m_s)]
+    return record, rows
+
+
+def aero_sensitivity_record(spec: dn.DesignSpec, sol: dn.DesignSolution, site) -> list[dict]:
+    """d(objective)/dc for every constant c of the fitted model at the solution, from its
+    multipliers (:func:`~sailopt.problems.design.scenarios.aero_sensitivities`); empty for
+    the ring_wing model, an unconverged solve, a solution without multipliers (a rebuilt one:
+    the certificate recomputes them from its KKT re-solve) and the periodic model (its
+    parametric rebuild and re-solve take minutes: not computed)."""
+    if (spec.constants.aero_model != "fitted" or spec.periodic or not sol.ok
+            or not np.any(np.asarray(sol.lam_g))):
+        return []
+    return scenarios.aero_sensitivities(spec, site, sol.x, sol.lam_g)
 
 
 def design_start(payload: dict) -> dict:
@@ -377,8 +472,21 @@ def design_outcome(study: DesignStudy, spec: dn.DesignSpec, shown: dn.DesignSolu
         design["schedule"] = [{"wind_speed_m_s": v, "amplitude_deg": math.degrees(beta),
                                "windage": u, "preload_m": s}
                               for v, beta, u, s in _bins(shown, spec)]
+        if spec.robust:  # the robust NLP's own schedule of every other scenario
+            layout = spec.layout()
+            design["scenario_schedules"] = {
+                name: [{"wind_speed_m_s": v, "amplitude_deg": math.degrees(float(
+                    layout.bin_value(shown.x, j, "amplitude_rad", c))),
+                        "windage": float(layout.bin_value(shown.x, j, "windage", c)),
+                        "preload_m": float(layout.bin_value(shown.x, j, "preload_m", c))}
+                       for j, v in enumerate(spec.bin_speeds_m_s)]
+                for c, name in enumerate(spec.aero_scenarios) if c > 0}
     kpis = solution_kpis(shown, spec) | {
         "condition_number_home": kappa, "objective": study.objective}
+    if spec.robust:  # aep_J is then the objective's AEP over the scenarios
+        kpis["aep_over_scenarios"] = study.aerodynamics.objective
+        kpis["aep_nominal_J"] = float(out["aep_scenario_J"][0])
+        kpis["aep_nominal_kWh"] = kpis["aep_nominal_J"] / _KWH_J
     # the kept solve's status; how the search got there (every start's and every sail count's
     # end, every stage's iterations and wall time) is the search log (log/, not certified)
     solver = {"name": "ipopt (CasADi nlpsol, exact Hessian, MUMPS)", "status": shown.return_status,
@@ -390,6 +498,11 @@ def design_outcome(study: DesignStudy, spec: dn.DesignSpec, shown: dn.DesignSolu
         "sensitivities": do.folded_sensitivities(shown.sensitivities)[:40],
         "audit": audit, "solver": solver, "versions": versions(), "status": status,
         "full_model_at_rest": rest, "flags": flags}
+    aero_record, aero_rows = aero_scenarios_record(study, spec, shown)
+    if aero_record is not None:
+        result["aerodynamics"] = aero_record
+        result["aero_sensitivities"] = aero_sensitivity_record(
+            spec, shown, problem_inputs(study).site)
     if spec.periodic:
         result["orbits"] = orbit_list
         bundle = ResultBundle(result=result)
@@ -406,6 +519,9 @@ def design_outcome(study: DesignStudy, spec: dn.DesignSpec, shown: dn.DesignSolu
         bundle = ResultBundle(result=result)
         _quasi_static_table(bundle, shown, spec)
     _common_tables(bundle, shown, sols, study, spec, pose_rows)
+    if aero_record is not None:
+        bundle.add_table("aep_per_scenario", ["wind_speed_m_s", *(
+            f"power_{e['name']}_W" for e in aero_record["scenarios"])], aero_rows)
     text = "\n".join([
         f"design study '{study.name}': {status} ({spec.power_model} power model, IPOPT "
         f"{shown.return_status}, {sum(st['iterations'] for st in shown.stages)} iterations, "
@@ -413,6 +529,10 @@ def design_outcome(study: DesignStudy, spec: dn.DesignSpec, shown: dn.DesignSolu
         f"  AEP {out['aep_J'] / _KWH_J:.4g} kWh, cost proxy {out['cost']:.4g}, "
         f"peak leg force {shown.value('leg_force_design_N'):.4g} N, κ {kappa:.3g}",
         *([f"  starts: {basin_summary(shown.starts)['summary']}"] if shown.starts else []),
+        *([] if aero_record is None else [
+            "  AEP per aerodynamic scenario (hardware fixed, schedule re-optimised): " + ", ".join(
+                f"{e['name']} " + (f"{e['aep_kWh']:.4g} kWh" if e["aep_kWh"] is not None
+                                   else e["status"]) for e in aero_record["scenarios"])]),
         *[f"  FAILED: {f}" for f in failures],
         *[f"  !! FLAG: {f}" for f in flags],
         "  physics audit:", "    " + format_audit(audit_lines).replace("\n", "\n    ")])

@@ -26,10 +26,12 @@ from .design import model_constants, problem_inputs
 
 OBJECTIVE_UNIT = dn.OBJECTIVE_UNITS
 
-SOLVER_RECORDS = ("sensitivities",)
+SOLVER_RECORDS = ("sensitivities", "aero_sensitivities")
 """Top-level keys of a design result not compared with the rebuilt bundle: the sensitivities,
 certified instead as multipliers of the stored design (:func:`.duals.kkt_certificate`; within
-their non-uniqueness a change is not a tamper). The search's records (starts, stages,
+their non-uniqueness a change is not a tamper), and the aerodynamic constants' sensitivities,
+recomputed from the multipliers of the certificate's KKT re-solve and compared within
+:data:`AERO_SENSITIVITY_REL` (:func:`aero_sensitivity_checks`). The search's records (starts, stages,
 iterations, the other sail counts' ends) are in ``log/``, not in result.json."""
 SOLVER_TABLES: tuple[str, ...] = ()
 """Certified tables of a design result not compared: none (the search's tables are in
@@ -98,7 +100,35 @@ def rebuilt_x(study: DesignStudy, result: dict):
                            ("preload_m", [_f(b["preload_m"], f"design.schedule[{j}].preload_m")
                                           for j, b in enumerate(schedule)])):
             x = layout.with_bin_values(x, name, vals)
+        if spec.robust:
+            x = _scenario_schedules(spec, layout, x, design)
     return spec, inputs, x
+
+
+def _scenario_schedules(spec, layout, x, design: dict):
+    """x with a robust NLP's scenario copies of the bins set from ``design.scenario_schedules``."""
+    stored = design.get("scenario_schedules")
+    names = spec.aero_scenarios[1:]
+    if not isinstance(stored, dict) or sorted(stored) != sorted(names):
+        raise RebuildError(f"design.scenario_schedules: the scenarios {list(names)} expected")
+    for c, name in enumerate(spec.aero_scenarios):
+        if c == 0:
+            continue
+        sched = stored[name]
+        where = f"design.scenario_schedules.{name}"
+        if not isinstance(sched, list) or len(sched) != spec.n_bins:
+            raise RebuildError(f"{where}: {spec.n_bins} wind bins expected")
+        for j, b in enumerate(sched):
+            if not isinstance(b, dict):
+                raise RebuildError(f"{where}[{j}] is not a mapping")
+            x = layout.with_values(x, {
+                layout.names[layout.bin_index(j, "amplitude_rad", c)]:
+                    math.radians(_f(b.get("amplitude_deg"), f"{where}[{j}].amplitude_deg")),
+                layout.names[layout.bin_index(j, "windage", c)]:
+                    _f(b.get("windage"), f"{where}[{j}].windage"),
+                layout.names[layout.bin_index(j, "preload_m", c)]:
+                    _f(b.get("preload_m"), f"{where}[{j}].preload_m")})
+    return x
 
 
 def evaluated(spec, inputs, x, *, status: str, return_status: str) -> dn.DesignSolution:
@@ -150,4 +180,55 @@ def solver_records(d, result: dict, spec, sol) -> list:
     checks = [Check(f"solver record: {b}", 0.0, None, "-", False) for b in bad]
     checks.append(Check("solver status consistent with the result's status", float(len(bad)),
                         0.0, "differences", not bad))
+    return checks
+
+
+AERO_SENSITIVITY_REL = 1e-3
+"""Relative agreement (plus the same fraction of the largest |sensitivity| as a floor) of a
+stored aerodynamic sensitivity with the one recomputed from the KKT re-solve's multipliers:
+multipliers are less accurate than primal figures (as the duals' certificate)."""
+
+
+def aero_sensitivity_checks(result: dict, spec, inputs, again: dn.DesignSolution | None) -> list:
+    """The stored ``aero_sensitivities`` recomputed as ∂L/∂c at the KKT re-solve's optimum with
+    its multipliers (:func:`sailopt.studies.design.aero_sensitivity_record`), compared constant
+    by constant; a design with none (ring_wing model, periodic, unconverged) must store none."""
+    from .design import aero_sensitivity_record
+    from .recompute import Check
+
+    stored = result.get("aero_sensitivities", [])
+    fresh = [] if again is None else aero_sensitivity_record(spec, again, inputs.site)
+    if not isinstance(stored, list) or len(stored) != len(fresh):
+        return [Check(f"aero_sensitivities: {len(fresh)} constants expected", 0.0, None, "-",
+                      False)]
+    if not fresh:
+        return []
+    floor = AERO_SENSITIVITY_REL * max(abs(r["d_objective_d_constant"]) for r in fresh)
+    worst, bad = 0.0, []
+    for s, f in zip(stored, fresh, strict=True):
+        if not isinstance(s, dict) or s.get("constant") != f["constant"] \
+                or s.get("unit") != f["unit"]:
+            bad.append(f"aero_sensitivities: {f['constant']} expected")
+            continue
+        try:
+            err = abs(float(s["d_objective_d_constant"]) - f["d_objective_d_constant"])
+            value_ok = math.isclose(float(s["value"]), f["value"], rel_tol=1e-9, abs_tol=1e-12)
+            el_s, el_f = s.get("elasticity"), f["elasticity"]
+            el_ok = (el_s is None) == (el_f is None) and (
+                el_f is None or abs(float(el_s) - el_f) <= AERO_SENSITIVITY_REL * abs(el_f)
+                + floor * abs(f["value"]) / max(abs(float(
+                    result["kpis"]["aep_J"])), 1e-12))
+        except (KeyError, TypeError, ValueError):
+            bad.append(f"aero_sensitivities: {f['constant']} malformed")
+            continue
+        tol = AERO_SENSITIVITY_REL * abs(f["d_objective_d_constant"]) + floor
+        worst = max(worst, err / tol if tol > 0 else 0.0)
+        if err > tol or not value_ok or not el_ok:
+            bad.append(f"aero_sensitivities: {f['constant']} stored "
+                       f"{s.get('d_objective_d_constant')!r}, recomputed "
+                       f"{f['d_objective_d_constant']:.6g} {f['unit']}")
+    checks = [Check(b, 0.0, None, "-", False) for b in bad[:8]]
+    checks.append(Check(f"aerodynamic sensitivities recomputed from the KKT re-solve's "
+                        f"multipliers ({len(fresh)} constants)", worst, 1.0,
+                        "error / tolerance", not bad))
     return checks

@@ -135,6 +135,8 @@ def station_from_design(cfg: DesignStationConfig, base_dir: Path | None):
     data = {"source": f"{cfg.from_design} ({st.source.replace('chosen', which)}; result.json "
                       f"SHA-256 {digest[:16]})"[:400],
             "design": values, "model": study.model.model_dump(mode="json"),
+            "aerodynamics": {"model": study.aerodynamics.model,
+                             "stall_model": study.aerodynamics.stall_model},
             "schedule": schedule, "windage_rate_max_per_s": c.windage_rate_max_per_s,
             "actuator_time_constant_s": c.actuator_time_constant_s,
             "leg_force_rating_N": float(study.limits.leg_force_rating_N)}
@@ -168,7 +170,8 @@ def _design_station(study: SimulateStudy, free_length_extra_m: float) -> Station
     from .design import model_constants
 
     with build.section("station"):
-        constants = model_constants(SimpleNamespace(model=cfg.model, site=study.site))
+        constants = model_constants(SimpleNamespace(model=cfg.model, site=study.site,
+                                                    aerodynamics=cfg.aerodynamics))
         values = cfg.design.model_dump()
         design = Design.from_values({k: v for k, v in values.items() if v is not None},
                                     constants=constants)

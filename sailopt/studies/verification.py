@@ -209,7 +209,7 @@ def design_station(result_dir: str | Path, point: int | None = None, *,
                             windage_rate_max_per_s=float(lim.windage_rate_max_per_s))
     limits = VerificationLimits(
         tilt_max_rad=math.radians(lim.tilt_deg),
-        stall_angle_rad=float(design.breakdown_angle_rad()),
+        stall_angle_rad=float(design.stall_angle_rad()),
         leg_force_rating_N=float(lim.leg_force_rating_N), spring_stroke_m=float(lim.spring_stroke_m),
         leg_length_min_m=float(design.leg_length_closed_m or lim.leg_length_min_m),
         leg_length_max_m=float(design.leg_length_open_m or lim.leg_length_max_m))

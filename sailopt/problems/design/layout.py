@@ -17,7 +17,7 @@ import numpy as np
 from sailopt import backend as bk
 from sailopt.physics.tilt import TILT_STATE_NAMES, TILT_STATE_SCALE
 
-_BIN_PREFIX = re.compile(r"^bin\d+_(?:[nk]\d+_)?")
+_BIN_PREFIX = re.compile(r"^(?:s\d+_)?bin\d+_(?:[nk]\d+_)?")
 
 
 def base_name(name: str) -> str:
@@ -25,9 +25,10 @@ def base_name(name: str) -> str:
     return _BIN_PREFIX.sub("", name)
 
 
-def bin_name(j: int, name: str) -> str:
-    """The full name of bin ``j``'s variable ``name``."""
-    return f"bin{j}_{name}"
+def bin_name(j: int, name: str, copy: int = 0) -> str:
+    """The full name of bin ``j``'s variable ``name`` (of the scenario copy ``copy`` ≥ 1 of the
+    bins: prefixed ``s{copy}_``)."""
+    return f"bin{j}_{name}" if copy == 0 else f"s{copy}_bin{j}_{name}"
 
 
 class VariableLayout:
@@ -43,19 +44,26 @@ class VariableLayout:
         One bin's variables.
     n_bins : int
         Number of wind bins.
+    n_copies : int
+        Copies of the bins' blocks (default 1): copy 0 is the design's own schedule, copy
+        c ≥ 1 that of the c-th extra aerodynamic scenario of a robust design NLP (names
+        ``s{c}_bin{j}_…``, after every block of copy c − 1). Reads and edits by bin act on
+        copy 0 unless told otherwise.
     """
 
     def __init__(self, design: Sequence[tuple[str, str, float]],
-                 per_bin: Sequence[tuple[str, str, float]], n_bins: int):
+                 per_bin: Sequence[tuple[str, str, float]], n_bins: int, n_copies: int = 1):
         self.design_names = [n for n, _, _ in design]
         self.bin_variable_names = [n for n, _, _ in per_bin]
         self.n_bins = int(n_bins)
-        self.names = list(self.design_names) + [bin_name(j, n) for j in range(self.n_bins)
-                                                for n in self.bin_variable_names]
-        self.units = [u for _, u, _ in design] + [u for _ in range(self.n_bins)
-                                                  for _, u, _ in per_bin]
+        self.n_copies = int(n_copies)
+        blocks = range(self.n_bins * self.n_copies)
+        self.names = list(self.design_names) + [
+            bin_name(b % self.n_bins, n, b // self.n_bins) for b in blocks
+            for n in self.bin_variable_names]
+        self.units = [u for _, u, _ in design] + [u for _ in blocks for _, u, _ in per_bin]
         self.scales = np.array([s for _, _, s in design]
-                               + [s for _ in range(self.n_bins) for _, _, s in per_bin])
+                               + [s for _ in blocks for _, _, s in per_bin])
 
     def __len__(self) -> int:
         return len(self.names)
@@ -72,14 +80,15 @@ class VariableLayout:
         """Index of a variable by its full name."""
         return self._index[name]
 
-    def bin_slice(self, j: int) -> slice:
-        """Bin ``j``'s block of the vector."""
+    def bin_slice(self, j: int, copy: int = 0) -> slice:
+        """Bin ``j``'s block of the vector (of copy ``copy``)."""
         m = len(self.bin_variable_names)
-        return slice(self.n_design + m * j, self.n_design + m * (j + 1))
+        b = copy * self.n_bins + j
+        return slice(self.n_design + m * b, self.n_design + m * (b + 1))
 
-    def bin_index(self, j: int, name: str) -> int:
-        """Index of bin ``j``'s variable ``name``."""
-        return self._index[bin_name(j, name)]
+    def bin_index(self, j: int, name: str, copy: int = 0) -> int:
+        """Index of bin ``j``'s variable ``name`` (of copy ``copy``)."""
+        return self._index[bin_name(j, name, copy)]
 
     # --- reads (numbers or CasADi) -------------------------------------------------------------
 
@@ -95,13 +104,26 @@ class VariableLayout:
         """Bin ``j``'s block of ``x``."""
         return x[self.bin_slice(j)]
 
-    def bin_value(self, x, j: int, name: str):
-        """Bin ``j``'s variable ``name`` of ``x``."""
-        return x[self.bin_index(j, name)]
+    def bin_value(self, x, j: int, name: str, copy: int = 0):
+        """Bin ``j``'s variable ``name`` of ``x`` (of copy ``copy``)."""
+        return x[self.bin_index(j, name, copy)]
 
-    def bin_values(self, x, name: str) -> np.ndarray:
-        """Every bin's variable ``name`` of a numeric ``x``."""
-        return np.array([float(x[self.bin_index(j, name)]) for j in range(self.n_bins)])
+    def bin_values(self, x, name: str, copy: int = 0) -> np.ndarray:
+        """Every bin's variable ``name`` of a numeric ``x`` (of copy ``copy``)."""
+        return np.array([float(x[self.bin_index(j, name, copy)]) for j in range(self.n_bins)])
+
+    def copy_view(self, copy: int) -> _CopyView:
+        """This layout with its bin reads acting on copy ``copy`` (what a power model's rows,
+        written for the bins of copy 0, read for a scenario's copy)."""
+        return _CopyView(self, copy)
+
+    def with_copies_of_bins(self, x) -> np.ndarray:
+        """A copy of ``x`` with every scenario copy's blocks set to copy 0's (a start)."""
+        out = np.array(x, dtype=float)
+        for c in range(1, self.n_copies):
+            for j in range(self.n_bins):
+                out[self.bin_slice(j, c)] = out[self.bin_slice(j)]
+        return out
 
     # --- edits of numeric vectors: each returns a new array -------------------------------
 
@@ -124,6 +146,22 @@ class VariableLayout:
         out = np.array(x, dtype=float)
         out[self.bin_slice(j)] = block
         return out
+
+
+class _CopyView:
+    """A :class:`VariableLayout` whose bin reads act on one scenario copy of the bins."""
+
+    def __init__(self, layout: VariableLayout, copy: int):
+        self._layout, self._copy = layout, int(copy)
+
+    def __getattr__(self, name):
+        return getattr(self._layout, name)
+
+    def bin_value(self, x, j: int, name: str):
+        return self._layout.bin_value(x, j, name, self._copy)
+
+    def bin_block(self, x, j: int):
+        return x[self._layout.bin_slice(j, self._copy)]
 
 
 # --- the periodic model's bin block ---------------------------------------------------------

@@ -38,6 +38,7 @@ from sailopt.physics.tilt import wind_at_height_m_s
 from .layout import base_name
 from .periodic import periodic_bins
 from .quasi_static import quasi_static_bins
+from .robust import scenario_copies
 from .rows import FORCE_ROW_N, Rows, resolve_bounds
 from .solution import DesignSolution, objective_of
 from .spec import (
@@ -150,6 +151,10 @@ def build_expressions(spec: DesignSpec, x, site: Site):
                      ca.vertcat(f[i] - design.leg_force_static_N,
                                 -f[i] - design.leg_force_static_N), -ca.inf, 0.0, "N",
                      FORCE_ROW_N)
+    if spec.robust:  # issue 19: the other aerodynamic scenarios' cycles and loads (robust.py)
+        aep, outs["aep_scenario_J"] = scenario_copies(
+            spec, layout, x, design, terms, omega, v_sails, site, rows, aep, cdf, poses,
+            force_legs, (pivot, Lm, l_cm, weight, v_op_sail, area))
     q_surv = 0.5 * rho * wind_at_height_m_s(site.survival_wind_m_s, z_sail, k) ** 2
     f_fold = site.load_factor * q_surv * k.folded_drag_coefficient * k.folded_area_fraction * area
     survival_legs = symmetry.distinct_legs(group, [(wind_vector(al),)
@@ -199,7 +204,8 @@ def build_expressions(spec: DesignSpec, x, site: Site):
         "rest_vertical_stiffness_N_m": K_rest[2, 2], "rest_yaw_stiffness_Nm_rad": K_rest[5, 5],
         "inertia_kg_m2": terms.inertia_kg_m2, "tilt_stiffness_Nm_rad": terms.stiffness_Nm_rad,
         "omega_rad_s": omega, "period_s": 2.0 * math.pi / omega, "planform_area_m2": area,
-        "aspect_ratio": terms.aspect_ratio, "breakdown_angle_rad": terms.stall_angle_rad,
+        "aspect_ratio": terms.aspect_ratio, "breakdown_angle_rad": design.breakdown_angle_rad(),
+        "stall_angle_rad": terms.stall_angle_rad,
         "condition_proxy": kappa, "leg_rate_norm_m_rad": terms.leg_rate_norm_m_rad,
         "home_leg_lengths_m": terms.home_leg_lengths_m, "leg_stroke_m": stroke,
         "arm_m": terms.arm_m, "tilt_damping_Nms_rad": terms.damping_Nms_rad,

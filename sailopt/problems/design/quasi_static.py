@@ -64,10 +64,11 @@ def guard_amplitude_rad(tilt_limit_rad: float, k: tilt.ModelConstants) -> float:
 def incidence_limit_rad(stall_angle_rad, k: tilt.ModelConstants):
     """The largest apparent incidence (rad) a design cycle may meet: the smooth minimum of
     (1 − m) β_M and β_M less ``stall_onset_widths`` stall widths (below the stall blend's
-    onset), β_M ``stall_angle_rad`` (float or CasADi)."""
+    onset, the aerodynamic model's stall width), ``stall_angle_rad`` the model's stall angle
+    (float or CasADi)."""
     m = k.verification_margin
     return bk.smooth_min((1.0 - m) * stall_angle_rad,
-                         stall_angle_rad - k.stall_onset_widths * k.stall_width_rad, 1e-4)
+                         stall_angle_rad - k.stall_onset_widths * k.aero_stall_width_rad, 1e-4)
 
 
 def quasi_static_bins(spec: DesignSpec, layout: VariableLayout, x, design: Design,

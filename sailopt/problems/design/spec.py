@@ -34,6 +34,9 @@ LIMITS = ("leg_length_min_m", "leg_length_max_m", "cylinder_dead_length_m",
 OBJECTIVES = ("aep", "cost", "peak_leg_force")
 OBJECTIVE_UNITS = {"aep": "J", "cost": "cost units", "peak_leg_force": "N"}
 POWER_MODELS = ("quasi_static", "periodic")
+AERO_OBJECTIVES = ("nominal", "expected", "worst_case")
+"""Over what the AEP objective is taken: the nominal aerodynamics, the mean over the
+aerodynamic scenarios (``aero_scenarios``, equally likely) or their smooth minimum."""
 SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 AEP_SCALE_J = 1e8
 COST_SCALE = 1e4
@@ -119,7 +122,10 @@ PARAMETERS = Site.names()
 class DesignSpec:
     """What fixes the NLP's graph. ``distribution``: "rayleigh" (p: mean, unused) or "weibull"
     (p: scale m/s, shape); ``tilt_limit_rad`` the study's β (poses sampled at ±β);
-    ``operating_wind_max_m_s`` the wind of the quasi-static pose loads (sail open)."""
+    ``operating_wind_max_m_s`` the wind of the quasi-static pose loads (sail open);
+    ``aero_scenarios`` the named aerodynamic scenarios (:mod:`sailopt.physics.aero_scenarios`,
+    the nominal one first) over which ``aero_objective`` takes the AEP ("expected": their
+    mean, "worst_case": their smooth minimum of width ``worst_case_smoothing_J``, J)."""
 
     n_sails: int
     bin_speeds_m_s: tuple[float, ...]
@@ -136,6 +142,9 @@ class DesignSpec:
     degree: int = 3
     node_margin: float = 0.01
     floquet_radius: float = 0.97
+    aero_scenarios: tuple[str, ...] = ()
+    aero_objective: str = "nominal"
+    worst_case_smoothing_J: float = 1e4
 
     def __post_init__(self):
         if isinstance(self.n_sails, bool) or not isinstance(self.n_sails, int) or self.n_sails < 1:
@@ -159,6 +168,16 @@ class DesignSpec:
             raise ValueError(f"floquet_radius must lie in (0, 1), got {self.floquet_radius!r}")
         if not 0.0 <= self.node_margin < 0.5:
             raise ValueError(f"node_margin must lie in [0, 0.5), got {self.node_margin!r}")
+        if self.aero_objective not in AERO_OBJECTIVES:
+            raise ValueError(f"aero_objective must be one of {AERO_OBJECTIVES}, got "
+                             f"{self.aero_objective!r}")
+        if self.robust and (self.periodic or len(self.aero_scenarios) < 1
+                            or self.constants.aero_model != "fitted"):
+            raise ValueError("aero_objective expected/worst_case needs the quasi-static power "
+                             "model, the fitted aerodynamic model and its scenarios")
+        if not (math.isfinite(self.worst_case_smoothing_J) and self.worst_case_smoothing_J > 0):
+            raise ValueError(f"worst_case_smoothing_J must be > 0 J, got "
+                             f"{self.worst_case_smoothing_J!r}")
         for name, low in (("n_intervals", 4), ("degree", 1)):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < low:
@@ -190,9 +209,18 @@ class DesignSpec:
             return periodic_bin_variables(self.n_intervals, self.degree)
         return list(BIN_VARIABLES)
 
+    @property
+    def robust(self) -> bool:
+        """True when the objective is over several aerodynamic scenarios (``aero_objective``
+        "expected" or "worst_case"): the NLP then holds a copy of every bin's cycle per extra
+        scenario (:mod:`.robust`)."""
+        return self.aero_objective != "nominal"
+
     def layout(self) -> VariableLayout:
-        """The named layout of the decision vector: the design values, then each bin's block."""
-        return VariableLayout(DESIGN_VARIABLES, self.bin_variables(), self.n_bins)
+        """The named layout of the decision vector: the design values, then each bin's block
+        (one copy of the bins per aerodynamic scenario of a robust NLP)."""
+        copies = len(self.aero_scenarios) if self.robust else 1
+        return VariableLayout(DESIGN_VARIABLES, self.bin_variables(), self.n_bins, copies)
 
 
 def qs_spec(spec: DesignSpec) -> DesignSpec:
@@ -202,8 +230,9 @@ def qs_spec(spec: DesignSpec) -> DesignSpec:
 
 def tilt_terms_of(outputs: dict, stall_angle_rad: float | None = None) -> TiltTerms:
     """The numeric tilt terms of a model evaluation (:meth:`DesignNLP.evaluate`'s outputs);
-    ``stall_angle_rad`` overrides the evaluated β_M."""
-    beta_m = outputs["breakdown_angle_rad"] if stall_angle_rad is None else stall_angle_rad
+    ``stall_angle_rad`` overrides the evaluated stall angle (the aerodynamic model's: β_M under
+    the seeds' stall model)."""
+    beta_m = outputs["stall_angle_rad"] if stall_angle_rad is None else stall_angle_rad
     return TiltTerms(
         inertia_kg_m2=outputs["inertia_kg_m2"], stiffness_Nm_rad=outputs["tilt_stiffness_Nm_rad"],
         damping_Nms_rad=outputs["tilt_damping_Nms_rad"],

@@ -95,16 +95,19 @@ def initial_guess(nlp: DesignNLP, design0: dict, site, bounds, limits=None) -> n
     x = layout.with_values(x, {name: value for name, value in (
         ("leg_length_closed_m", 0.9 * min(home)), ("leg_length_open_m", 1.1 * max(home)))
         if name not in design0})
-    beta_m = float(breakdown_angle_rad(*(layout.value(x, n) for n in (
-        "outer_diameter_m", "inner_diameter_m", "section_height_m")),
-        spec.constants.crest_position))
+    # the aerodynamic model's stall angle (β_M under the seeds' stall model)
+    beta_m = float(spec.constants.stall_angle_rad(breakdown_angle_rad(*(
+        layout.value(x, n) for n in ("outer_diameter_m", "inner_diameter_m",
+                                     "section_height_m")), spec.constants.crest_position)))
     if not spec.periodic:
         fractions, windage = start_schedule(design0, spec.n_bins)
         x = layout.with_bin_values(x, "amplitude_rad", [
             f * min(beta_m, spec.tilt_limit_rad) for f in fractions or [0.5] * spec.n_bins])
         x = layout.with_bin_values(x, "windage", windage or [1.0] * spec.n_bins)
         _, outs = nlp.evaluate(x, site)
-        return layout.with_bin_values(x, "preload_m", outs["preload_target_m"])
+        # a robust NLP's scenario copies of the bins start from the nominal schedule
+        return layout.with_copies_of_bins(
+            layout.with_bin_values(x, "preload_m", outs["preload_target_m"]))
     _, outs = nlp.evaluate(x, site)
     terms = tilt_terms_of(outs, beta_m)
     for j in range(spec.n_bins):
