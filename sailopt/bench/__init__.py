@@ -103,6 +103,20 @@ def _bench_global_starts(quick: bool) -> dict:
                                shipped_starts=2 if quick else study.n_starts)
 
 
+@benchmark("periodic_global_starts")
+def _bench_periodic_global_starts(quick: bool) -> dict:
+    """The global search of issue 18 on the periodic study: 32 space-filling starts against
+    the study's own (perturbed) starts."""
+    from ..studies.design import problem_inputs
+    from .design import bench_global_starts
+
+    study = _shipped("seed_1kw_design_periodic")
+    specs, params, limits, bounds, start = problem_inputs(study)
+    return bench_global_starts(specs, params, limits, bounds, start,
+                               n_starts=4 if quick else 32,
+                               shipped_starts=2 if quick else study.n_starts)
+
+
 @benchmark("periodic_design_wall_time")
 def _bench_periodic_wall(quick: bool) -> dict:
     from ..studies.design import problem_inputs

@@ -69,8 +69,10 @@ def _wrench(force, moment_arm_aero, f_aero, weight_arm, weight):
     return ca.vertcat(force, ca.cross(moment_arm_aero, f_aero) + ca.cross(weight_arm, weight))
 
 
-def build_expressions(spec: DesignSpec, x, site: Site):
-    """(rows, outputs) of the model at physical variables ``x`` (CasADi) and the site."""
+def build_expressions(spec: DesignSpec, x, site: Site, bins=None):
+    """(rows, outputs) of the model at physical variables ``x`` (CasADi) and the site.
+    ``bins``: what builds the bins' rows and outputs, with the arguments of
+    :func:`~.periodic.periodic_bins` (default: the power model's own)."""
     k = spec.constants
     layout = spec.layout()
     design = Design.from_vector(layout.design_part(x), spec.n_sails, k)
@@ -94,7 +96,9 @@ def build_expressions(spec: DesignSpec, x, site: Site):
     omega = ca.sqrt(bk.smooth_max(mode.eigenvalue_rad2_s2, 1e-6, 1e-7))
     z_sail = terms.sail_height_m
     v_sails = [wind_at_height_m_s(float(v), z_sail, k) for v in spec.bin_speeds_m_s]
-    if spec.periodic:
+    if bins is not None:
+        powers, outs = bins(spec, layout, x, design, terms, v_sails, site, rows)
+    elif spec.periodic:
         powers, outs = periodic_bins(spec, layout, x, design, terms, v_sails, site, rows)
     else:
         powers, outs = quasi_static_bins(spec, layout, x, design, terms, omega, v_sails, site,
@@ -252,9 +256,7 @@ class DesignNLP:
         g_scaled = g_phys / ca.DM(self.row_scale)
         self.objective_scale = {"aep": -AEP_SCALE_J, "cost": COST_SCALE,
                                 "peak_leg_force": FORCE_SCALE_N}[spec.objective]
-        objective_phys = {"aep": outputs["aep_J"], "cost": outputs["cost"],
-                          "peak_leg_force": self.layout.value(x, "leg_force_design_N")}
-        f = objective_phys[spec.objective] / self.objective_scale
+        f = self.objective(outputs, x)
         self.nlp = {"x": xs, "p": p, "f": f, "g": g_scaled}
         names = list(outputs)
         self.output_names = names
@@ -262,6 +264,13 @@ class DesignNLP:
                                  [g_phys, *[outputs[n] for n in names]])
         self._options = ipopt_options or {}
         self._solvers: dict = {}  # IPOPT by warm (bool); "kkt": the KKT derivatives
+
+    def objective(self, outputs: dict, x):
+        """The NLP's objective (scaled by :attr:`objective_scale`) from the model's outputs at
+        physical ``x``."""
+        phys = {"aep": outputs["aep_J"], "cost": outputs["cost"],
+                "peak_leg_force": self.layout.value(x, "leg_force_design_N")}
+        return phys[self.spec.objective] / self.objective_scale
 
     def ipopt_options(self, warm: bool) -> dict:
         """IPOPT's options: exact Hessian, the adaptive barrier without its fall-back to
@@ -287,9 +296,16 @@ class DesignNLP:
         dominates a solve)."""
         warm = warm or self.spec.periodic
         if warm not in self._solvers:
-            self._solvers[warm] = ca.nlpsol("design", "ipopt", self.nlp,
-                                            {"ipopt": self.ipopt_options(warm),
-                                             "print_time": False})
+            options = {"ipopt": self.ipopt_options(warm), "print_time": False}
+            if self.spec.periodic:
+                # one bin's derivatives, mapped by the chain rule: CasADi's of the inlined
+                # graph took 58 s to build (module docstring of bin_derivatives)
+                from .bin_derivatives import periodic_derivatives
+
+                options |= periodic_derivatives(self.spec, build_expressions, self.objective,
+                                                self.x_scale, self.row_scale,
+                                                self.layout.bin_slice)
+            self._solvers[warm] = ca.nlpsol("design", "ipopt", self.nlp, options)
         return self._solvers[warm]
 
     def row_bounds(self, limits: dict) -> tuple[np.ndarray, np.ndarray]:

@@ -133,38 +133,73 @@ ORBIT_OUTPUTS = ("power_W", "drag_bound_W", "drag_coefficient_max", "orbit_perio
 """The per-bin outputs of the periodic model."""
 
 
+BIN_INPUTS = TILT_PARAMETERS + ("leg_rate_max_m_rad", "stiffness_N_m", "damping_N_s_m",
+                                 "leg_rate_norm_m_rad", "leg_force_headroom_N",
+                                 "windage_rate_max_per_s")
+"""What one bin's rows read of the design and the site (SI units as named): the tilt model's
+parameters (:data:`~sailopt.physics.tilt.TILT_PARAMETERS`, the neutral tilt entry unused: the
+bin's preload sets it) and the leg and actuator values of its hardware rows."""
+
+
+def bin_inputs(design: Design, terms: TiltTerms, wind_at_sail_m_s, site: Site,
+               k: ModelConstants) -> list:
+    """The values of :data:`BIN_INPUTS` of one bin (floats or CasADi expressions)."""
+    q = terms.parameters(wind_at_sail_m_s, 0.0, site.air_density_kg_m3, k.generator_efficiency)
+    return q + [design.leg_rate_max_m_rad, design.stiffness_N_m, design.damping_N_s_m,
+                terms.leg_rate_norm_m_rad,
+                design.leg_force_design_N - design.leg_force_static_N,
+                site.windage_rate_max_per_s]
+
+
 def periodic_bins(spec: DesignSpec, layout: VariableLayout, x, design: Design,
                   terms: TiltTerms, wind_at_sail_m_s: list, site: Site, rows: Rows):
     """Rows and outputs of every bin's periodic orbit (each bin's block of ``x``: the layout of
     :func:`~.layout.periodic_bin_variables`). Returns (power list, outputs dict of per-bin
     lists)."""
-    k = spec.constants
-    N, K = spec.n_intervals, spec.degree
-    guard = guard_amplitude_rad(spec.tilt_limit_rad, k)
-    fn = orbit_functions(k, guard)
-    law_rate = windage_rate_function(k, guard)
-    tau = np.asarray(ca.collocation_points(K, "radau"))
-    G, kk, c = design.leg_rate_max_m_rad, design.stiffness_N_m, design.damping_N_s_m
-    g_norm = terms.leg_rate_norm_m_rad
-    rho = site.air_density_kg_m3
-    headroom = design.leg_force_design_N - design.leg_force_static_N
-    inc_limit = incidence_limit_rad(terms.stall_angle_rad, k)
-    cd_limit = k.ring_wing(terms.aspect_ratio, terms.stall_angle_rad).coefficients(inc_limit)[1]
-    log_radius = math.log(spec.floquet_radius)
+    model = OrbitModel(spec)
     powers, outs = [], {key: [] for key in ORBIT_OUTPUTS}
     for j, v in enumerate(spec.bin_speeds_m_s):
-        T, s, u, Z = bin_parts(layout.bin_block(x, j), N, K)
-        v_sail = wind_at_sail_m_s[j]
-        neutral = neutral_tilt_rad(s, design, terms)
-        q = ca.vertcat(*terms.parameters(v_sail, neutral, rho, k.generator_efficiency))
+        inputs = bin_inputs(design, terms, wind_at_sail_m_s[j], site, spec.constants)
+        power, bin_outs = model.bin_rows(layout.bin_block(x, j), inputs, rows, f"bin {v:g} m/s")
+        powers.append(power)
+        for key in ORBIT_OUTPUTS:
+            outs[key].append(bin_outs[key])
+    return powers, outs
+
+
+class OrbitModel:
+    """One bin's periodic orbit, its rows and outputs, from the bin's block and its
+    :data:`BIN_INPUTS`: the same for every bin, so the NLP can build it once as a CasADi
+    Function (:meth:`function`) and map it over the bins."""
+
+    def __init__(self, spec: DesignSpec):
+        self.spec = spec
+        k = spec.constants
+        self.guard = guard_amplitude_rad(spec.tilt_limit_rad, k)
+        self.fn = orbit_functions(k, self.guard)
+        self.law_rate = windage_rate_function(k, self.guard)
+        self.tau = np.asarray(ca.collocation_points(spec.degree, "radau"))
+
+    def bin_rows(self, block, inputs, rows: Rows, tag: str):
+        """Add one bin's rows (named with ``tag``) to ``rows``; returns (mean power W, outputs
+        of :data:`ORBIT_OUTPUTS`)."""
+        spec, k = self.spec, self.spec.constants
+        n_q = len(TILT_PARAMETERS)
+        G, kk, c, g_norm, headroom, rate_max = (inputs[n_q + i] for i in range(6))
+        K_phi, area, ar, stall = inputs[1], inputs[5], inputs[6], inputs[7]
+        rho, v_sail = inputs[8], inputs[9]
+        T, s, u, Z = bin_parts(block, spec.n_intervals, spec.degree)
+        neutral = -kk * g_norm * s / K_phi  # neutral_tilt_rad
+        q = ca.vertcat(*[inputs[i] for i in range(10)], neutral, inputs[11])
         colloc, continuity, means = collocation_residuals(
-            fn, T, Z, ca.repmat(u, 1, N), q, type(Z)(0, 1), tau, TILT_STATE_SCALE)
+            self.fn, T, Z, ca.repmat(u, 1, spec.n_intervals), q, type(Z)(0, 1), self.tau,
+            TILT_STATE_SCALE)
         mean_power, log_mu = means[0], log_multiplier(T, means[1])
-        tag = f"bin {v:g} m/s"
         rows.add(f"{tag}: collocation", ca.vec(colloc), 0.0, 0.0, "-", 1.0)
         rows.add(f"{tag}: continuity and periodicity", ca.vec(continuity), 0.0, 0.0, "-", 1.0)
         rows.add(f"{tag}: closed-loop Floquet multiplier within {spec.floquet_radius:g} "
-                 "(Liouville: ln μ₂ = ∮ div f dt)", log_mu - log_radius, -ca.inf, 0.0, "-", 1.0)
+                 "(Liouville: ln μ₂ = ∮ div f dt)", log_mu - math.log(spec.floquet_radius),
+                 -ca.inf, 0.0, "-", 1.0)
         rows.add(f"{tag}: phase, tilt rate zero at cycle start", Z[1, 0], 0.0, 0.0, "rad/s",
                  0.1)
         phi, rate = Z[0, :].T, Z[1, :].T
@@ -174,6 +209,7 @@ def periodic_bins(spec: DesignSpec, layout: VariableLayout, x, design: Design,
         incidence = ca.vertcat(*[incidence_rad(Z[0, i], Z[1, i], q) for i in range(Z.shape[1])])
         # node values tightened by the margin: the orbit peaks between the nodes
         widen = 1.0 / (1.0 - spec.node_margin)
+        inc_limit = incidence_limit_rad(stall, k)
         rows.add(f"{tag}: tilt within the tilt limit less the 3-D and turbulence margin",
                  widen * ca.vertcat(phi, -phi) - amplitude_cap_rad(spec.tilt_limit_rad, k),
                  -ca.inf, 0.0, "rad", 0.01, per_node=2)
@@ -187,23 +223,29 @@ def periodic_bins(spec: DesignSpec, layout: VariableLayout, x, design: Design,
                  widen * ca.vertcat(force, -force) - headroom, -ca.inf, 0.0, "N", 1e4,
                  per_node=2)
         # the law's command u(x) changes at du/dt = ∇u · f along the orbit: the actuator's rate
-        rate_u = ca.vertcat(*[law_rate(Z[:, i], u, q) for i in range(Z.shape[1])])
+        rate_u = ca.vertcat(*[self.law_rate(Z[:, i], u, q) for i in range(Z.shape[1])])
         rows.add(f"{tag}: windage command within the actuator's rate",
-                 widen * ca.vertcat(rate_u, -rate_u) - site.windage_rate_max_per_s, -ca.inf,
-                 0.0, "1/s", 0.1, per_node=2)
-        bound = drag_device_power_coefficient_max(cd_limit) * 0.5 * rho * terms.area_m2 \
-            * v_sail**3
+                 widen * ca.vertcat(rate_u, -rate_u) - rate_max, -ca.inf, 0.0, "1/s", 0.1,
+                 per_node=2)
+        cd_limit = k.ring_wing(ar, stall).coefficients(inc_limit)[1]
+        bound = drag_device_power_coefficient_max(cd_limit) * 0.5 * rho * area * v_sail**3
         rows.add(f"{tag}: cycle power within drag-device bound", mean_power - bound, -ca.inf,
                  0.0, "W", 10.0)
-        powers.append(mean_power)
-        radius = ca.exp(log_mu)
-        inc_max = ca.mmax(ca.fabs(incidence))
-        for key, val in (("power_W", mean_power), ("drag_bound_W", bound),
-                         ("floquet_radius", radius),
-                         ("drag_coefficient_max", cd_limit), ("orbit_period_s", T),
-                         ("neutral_tilt_rad", neutral), ("incidence_max_rad", inc_max)):
-            outs[key].append(val)
-    return powers, outs
+        outs = {"power_W": mean_power, "drag_bound_W": bound, "floquet_radius": ca.exp(log_mu),
+                "drag_coefficient_max": cd_limit, "orbit_period_s": T,
+                "neutral_tilt_rad": neutral, "incidence_max_rad": ca.mmax(ca.fabs(incidence))}
+        return mean_power, outs
+
+    def function(self, n_block: int) -> tuple[ca.Function, Rows]:
+        """(F, rows): F(block, inputs) ↦ (every row of one bin in the order of ``rows``, an
+        expanded :class:`Rows` whose names carry the tag "bin", and the mean power W), SX."""
+        block = ca.SX.sym("block", n_block)
+        inputs = ca.SX.sym("inputs", len(BIN_INPUTS))
+        rows = Rows()
+        power, _ = self.bin_rows(block, [inputs[i] for i in range(len(BIN_INPUTS))], rows,
+                                 "bin")
+        rows = rows.expanded()
+        return ca.Function("orbit_bin", [block, inputs], [ca.vertcat(*rows.exprs), power]), rows
 
 
 def bin_block_from_cycle(period_s: float, amplitude_rad: float, windage: float,
