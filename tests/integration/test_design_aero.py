@@ -111,3 +111,34 @@ def test_scenario_aep_of_the_nominal_scenario_is_the_design_aep(plain):
     end = sc.scenario_solution(SPEC, "disc_wing", SITE, LIMITS, BOUNDS, plain.x)
     assert end.ok
     assert end.outputs["aep_J"] == pytest.approx(plain.outputs["aep_J"], rel=1e-6)
+
+
+def test_a_weak_bin_rests_rather_than_hold_the_design_at_its_stability_margin():
+    """Energy balance of a resting bin: a bin the kept design holds at rest (β = 0) must rest
+    stably — at a vanishing amplitude δ the PTO and friction take more work per cycle than the
+    wind gives, W_pto + W_f − W_wind > 0, so it does not self-start. And the kept optimum is at
+    least the plain IPOPT end (the swing kept at its stability margin): the rest is tried
+    only as an alternative branch, kept where it is better."""
+    from sailopt.problems.design.quasi_static import amplitude_cap_rad
+    from sailopt.problems.design.strategy import REST_PROBE
+
+    spec = dataclasses.replace(SPEC, bin_speeds_m_s=(1.0, 1.5, 2.0, 4.0, 6.0))
+    sol = dn.solve_design(spec, SITE, LIMITS, BOUNDS, START)
+    assert sol.ok, sol.return_status
+    nlp = dn.design_nlp(spec)
+    cold = nlp.solve(SITE, LIMITS, BOUNDS,
+                     dn.initial_guess(nlp, START, SITE, BOUNDS, LIMITS))
+    assert cold.ok
+    assert sol.objective_value >= cold.objective_value * (1 - 1e-6)
+    amplitudes = nlp.layout.bin_values(sol.x, "amplitude_rad")
+    delta = REST_PROBE * amplitude_cap_rad(spec.tilt_limit_rad, spec.constants)
+    probe = nlp.layout.with_bin_values(sol.x, "amplitude_rad", [delta] * spec.n_bins)
+    _, outs = nlp.evaluate(probe, SITE)
+    for j, beta in enumerate(amplitudes):
+        if beta == 0.0:
+            need = outs["work_pto_J"][j] + outs["work_friction_J"][j] - outs["work_wind_J"][j]
+            assert need > 0.0, f"bin {spec.bin_speeds_m_s[j]} m/s held at rest self-starts"
+    # this problem's plain end keeps the 1 and 1.5 m/s bins swinging at their stability margin
+    # (measured: 117.8 MJ; at rest 122.4 MJ), so the check above is not vacuous
+    assert any(beta == 0.0 for beta in amplitudes)
+    assert sol.objective_value > cold.objective_value

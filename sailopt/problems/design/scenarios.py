@@ -33,6 +33,7 @@ from sailopt import backend as bk
 from sailopt.physics.aero import FITTED_AERO_CONSTANTS, FITTED_AERO_UNITS, FittedAeroConstants
 from sailopt.physics.aero_scenarios import scenario
 
+from .layout import bin_name
 from .nlp import build_expressions, design_nlp
 from .solution import DesignSolution
 from .spec import DESIGN_NAMES, OBJECTIVE_UNITS, DesignSpec, Site, qs_spec
@@ -79,7 +80,23 @@ def scenario_solution(spec: DesignSpec, name: str, site, limits: dict, bounds: d
     else:
         x0 = x
     fixed = bounds | {n: (v, v) for n, v in values.items()}
-    return nlp.solve(site, limits, fixed, nlp.layout.with_values(x0, values))
+    x0 = nlp.layout.with_values(x0, values)
+    sol = nlp.solve(site, limits, fixed, x0)
+    if sol.ok:
+        return sol
+    # a bin this scenario's wind cannot swing has only the isolated rest β = 0, which IPOPT
+    # approaches without reaching (as in the design's own solve, strategy._dead_bins); with the
+    # hardware fixed the bins share no variable, so those bins and the design's resting ones
+    # are held at rest and the others re-optimised
+    from .strategy import _dead_bins
+
+    amplitudes = nlp.layout.bin_values(x0, "amplitude_rad")
+    rest = sorted(set(_dead_bins(nlp, sol)) | {j for j, b in enumerate(amplitudes) if b == 0.0})
+    if not rest:
+        return sol
+    held = fixed | {bin_name(j, "amplitude_rad"): (0.0, 0.0) for j in rest}
+    return nlp.solve(site, limits, held, nlp.layout.with_bin_values(
+        x0, "amplitude_rad", [0.0 if j in rest else b for j, b in enumerate(amplitudes)]))
 
 
 @lru_cache(maxsize=8)

@@ -16,8 +16,9 @@ from sailopt.physics.tilt import breakdown_angle_rad
 
 from . import periodic as dp
 from .layout import bin_name
-from .nlp import DesignNLP, design_nlp, tilt_terms_of
+from .nlp import ACTIVE_TOL, DesignNLP, design_nlp, tilt_terms_of
 from .orbits import StageRecord, best_orbits
+from .quasi_static import STABILITY_ROW, amplitude_cap_rad
 from .rows import WORK_ROW_J
 from .solution import DesignSolution, settle_flat_directions, trim_windage
 from .spec import DESIGN_NAMES, OBJECTIVE_UNITS, DesignSpec, Site, qs_spec
@@ -267,8 +268,63 @@ def _solve_one(spec, site, limits, bounds, design0, stages, relax_force) -> Desi
                               warm=True)
             stages.append(("warm start from the relaxed optimum", final))
     if final.ok:
+        final = _rest_where_hard_excited(nlp, site, limits, bounds, final, stages)
         final = settle_flat_directions(nlp, trim_windage(nlp, final, site), site)
     return final
+
+
+REST_PROBE = 1e-3
+"""The vanishing amplitude, as a fraction of the amplitude cap, at which a bin's rest is
+tested: its energy deficit there (J/rad) is that of the rest's smallest perturbation."""
+
+
+def _hard_excited_bins(nlp: DesignNLP, sol: DesignSolution, site) -> list[int]:
+    """The bins of ``sol`` whose cycle is held only by the design: the cycle's stability row
+    binds (within the certificate's active tolerance) while the bin's rest is stable too — at a
+    vanishing amplitude δ the PTO and friction take more than the wind gives (deficit > 0), so
+    the bin has two states, rest and a hard-excited swing kept at its stability margin."""
+    spec, layout = nlp.spec, nlp.layout
+    binding = {name for (name, v, _lo, hi, _u), scale in zip(sol.rows, nlp.row_scale,
+                                                              strict=True)
+               if name.endswith(STABILITY_ROW) and abs(hi - v) / scale <= ACTIVE_TOL}
+    delta = REST_PROBE * amplitude_cap_rad(spec.tilt_limit_rad, spec.constants)
+    probe = layout.with_bin_values(sol.x, "amplitude_rad", [delta] * spec.n_bins)
+    _, outs = nlp.evaluate(probe, site)
+    deficit = (np.asarray(outs["work_pto_J"]) + np.asarray(outs["work_friction_J"])
+               - np.asarray(outs["work_wind_J"])) / delta
+    return [j for j, v in enumerate(spec.bin_speeds_m_s)
+            if f"bin {v:g} m/s: {STABILITY_ROW}" in binding and deficit[j] > 0.0
+            and layout.bin_value(sol.x, j, "amplitude_rad") > 0.0]
+
+
+def _rest_where_hard_excited(nlp: DesignNLP, site, limits, bounds, sol: DesignSolution,
+                             stages) -> DesignSolution:
+    """``sol``, or the better converged optimum with its hard-excited bins
+    (:func:`_hard_excited_bins`) at rest. Both are states such a bin can be in, but the NLP
+    cannot pass from one to the other: its rows β·deficit ≤ 0 and β²·(stability margin) ≤ 0
+    admit the rest β = 0 and the stable cycles, not the unstable ones between them, so an
+    optimum that keeps a weak bin swinging at its stability margin is held there by that bin
+    (measured: the fitted-aerodynamics seed design kept the 1 m/s bin swinging at 0.24°,
+    33 mW, and gave 87.54 kWh; with that bin at rest, 105.8 kWh). Repeated while the new
+    optimum has more such bins and improves."""
+    sign = 1.0 if nlp.spec.objective == "aep" else -1.0
+    rest: set[int] = set()
+    for _ in range(nlp.spec.n_bins):
+        new = [j for j in _hard_excited_bins(nlp, sol, site) if j not in rest]
+        if not new:
+            break
+        rest |= set(new)
+        held = dict(bounds) | {bin_name(j, "amplitude_rad"): (0.0, 0.0) for j in rest}
+        x0 = nlp.layout.with_bin_values(sol.x, "amplitude_rad", [
+            0.0 if j in rest else v
+            for j, v in enumerate(nlp.layout.bin_values(sol.x, "amplitude_rad"))])
+        trial = nlp.solve(site, limits, held, x0)
+        speeds = ", ".join(f"{nlp.spec.bin_speeds_m_s[j]:g}" for j in sorted(rest))
+        stages.append((f"bins {speeds} m/s at rest (their swing was hard-excited)", trial))
+        if not (trial.ok and sign * trial.objective_value > sign * sol.objective_value):
+            break
+        sol = trial
+    return sol
 
 
 def _dead_bins(nlp: DesignNLP, failed: DesignSolution) -> list[int]:
