@@ -41,6 +41,8 @@ OUTPUTS = ("power_W", "power_raw_W", "drag_bound_W", "drag_coefficient_max", "wo
            "incidence_max_rad", "stability_growth_J", "preload_target_m", "leg_force_swing_N",
            "spring_deflection_m")
 """The per-bin outputs of the quasi-static model."""
+ENERGY_ROW = "PTO + friction work within wind work"
+"""The name (after the bin's tag) of a bin's energy balance."""
 STABILITY_ROW = "cycle stable to amplitude perturbations (deficit grows with it)"
 """The name (after the bin's tag) of a bin's stability row."""
 
@@ -116,7 +118,7 @@ def quasi_static_bins(spec: DesignSpec, layout: VariableLayout, x, design: Desig
                  beta - amplitude_cap_rad(spec.tilt_limit_rad, k), -ca.inf, 0.0, "rad", 0.01)
         rows.add(f"{tag}: apparent incidence below the stall onset less the 3-D margin",
                  ca.vertcat(inc - inc_limit, -inc - inc_limit), -ca.inf, 0.0, "rad", 0.01)
-        rows.add(f"{tag}: PTO + friction work within wind work", w_pto + w_fric - w_wind,
+        rows.add(f"{tag}: {ENERGY_ROW}", w_pto + w_fric - w_wind,
                  -ca.inf, 0.0, "J", WORK_ROW_J)
         rows.add(f"{tag}: {STABILITY_ROW}",
                  beta * (mu * (1.0 - probe) * beta * c_phi * omega_rad_s * math.pi - growth),

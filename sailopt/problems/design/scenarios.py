@@ -35,6 +35,8 @@ from sailopt.physics.aero_scenarios import scenario
 
 from .layout import bin_name
 from .nlp import build_expressions, design_nlp
+from .quasi_static import ENERGY_ROW, STABILITY_ROW
+from .rows import WORK_ROW_J
 from .solution import DesignSolution
 from .spec import DESIGN_NAMES, OBJECTIVE_UNITS, DesignSpec, Site, qs_spec
 
@@ -84,19 +86,27 @@ def scenario_solution(spec: DesignSpec, name: str, site, limits: dict, bounds: d
     sol = nlp.solve(site, limits, fixed, x0)
     if sol.ok:
         return sol
-    # a bin this scenario's wind cannot swing has only the isolated rest β = 0, which IPOPT
-    # approaches without reaching (as in the design's own solve, strategy._dead_bins); with the
-    # hardware fixed the bins share no variable, so those bins and the design's resting ones
-    # are held at rest and the others re-optimised
-    from .strategy import _dead_bins
-
+    # a bin this scenario's wind cannot swing, or not stably, has only the isolated rest β = 0,
+    # which IPOPT approaches without reaching (as in the design's own solve, strategy._dead_bins);
+    # with the hardware fixed the bins share no variable, so the bins whose energy balance or
+    # stability row IPOPT left violated and the design's resting ones are held at rest and the
+    # others re-optimised
+    tol = WORK_ROW_J * 1e-6
     amplitudes = nlp.layout.bin_values(x0, "amplitude_rad")
-    rest = sorted(set(_dead_bins(nlp, sol)) | {j for j, b in enumerate(amplitudes) if b == 0.0})
-    if not rest:
-        return sol
-    held = fixed | {bin_name(j, "amplitude_rad"): (0.0, 0.0) for j in rest}
-    return nlp.solve(site, limits, held, nlp.layout.with_bin_values(
-        x0, "amplitude_rad", [0.0 if j in rest else b for j, b in enumerate(amplitudes)]))
+    rest = {j for j, b in enumerate(amplitudes) if b == 0.0}
+    for attempt in range(sspec.n_bins):  # until it converges or no further bin is violated
+        bad = {name.split(":")[0] for name, value, _lo, hi, *_ in sol.rows
+               if value > float(hi) + tol and name.endswith((ENERGY_ROW, STABILITY_ROW))}
+        more = {j for j, v in enumerate(sspec.bin_speeds_m_s) if f"bin {v:g} m/s" in bad}
+        if attempt > 0 and not more - rest:
+            break
+        rest |= more
+        held = fixed | {bin_name(j, "amplitude_rad"): (0.0, 0.0) for j in rest}
+        sol = nlp.solve(site, limits, held, nlp.layout.with_bin_values(
+            x0, "amplitude_rad", [0.0 if j in rest else b for j, b in enumerate(amplitudes)]))
+        if sol.ok:
+            break
+    return sol
 
 
 @lru_cache(maxsize=8)
