@@ -16,7 +16,7 @@ objective: aep
 n_sails: [1, 2]
 n_starts: 4                         # the NLP is non-convex: four start designs per sail count, best kept
 n_wind_directions: 12
-aerodynamics: {model: ring_wing, stall_model: seed}   # the seeds' placeholder model: the fitted one's design (87.5 kWh, holds in 3-D) fails the certificate's KKT complementarity (README)
+aerodynamics: {model: fitted, stall_model: data}   # fitted to the disc- and ring-wing data (issue 19); its scenarios and sensitivities are reported (README)
 bins: {first_m_s: 1.0, last_m_s: 12.0, width_m_s: 0.5}   # 12 m/s: ASSUMPTION, fold above
 bounds:
   outer_diameter_m: [2.0, 8.0]      # 8 m: largest practical sail (as in seed_1kw_sizing)
