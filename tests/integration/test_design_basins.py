@@ -58,7 +58,9 @@ def test_space_filling_starts_are_recorded_by_basin(space_filling):
     kept = [s for s in starts if s["kept"]]
     assert len(kept) == 1 and kept[0]["basin"] == 1
     good = [s for s in starts if s["objective"] is not None]
-    assert kept[0]["objective"] == max(s["objective"] for s in good)
+    # the best end, or an earlier one tied with it within SAME_OPTIMUM_REL (keep_best_start)
+    best = max(s["objective"] for s in good)
+    assert kept[0]["objective"] >= best * (1 - SAME_OPTIMUM_REL)
     assert space_filling.objective_value == kept[0]["objective"]
     assert all((s["basin"] is None) == (s["objective"] is None) for s in starts)
     # the kept end is the earliest start within the tie tolerance of the best
@@ -67,7 +69,7 @@ def test_space_filling_starts_are_recorded_by_basin(space_filling):
     assert kept[0]["start"] == first
     # basins are numbered best first, and ends of one basin share their objective
     for s in good:
-        assert s["objective"] <= kept[0]["objective"]
+        assert s["objective"] <= kept[0]["objective"] * (1 + SAME_OPTIMUM_REL)
         if s["basin"] == 1:
             assert s["objective"] == pytest.approx(kept[0]["objective"], rel=1e-6)
     by_basin = sorted({s["basin"] for s in good})
