@@ -121,20 +121,25 @@ def test_orbit_energy_balance(periodic_result):
     and the inertia return what they store): ∮ M_a φ̇ dt = ∮ (c_φ φ̇² + F_φ φ̇ tanh) dt."""
     from scipy.integrate import solve_ivp
 
+    from sailopt.config.loader import load_study
+    from sailopt.studies.design import model_constants
+
     r = json.loads((periodic_result / "result.json").read_text())
-    design = Design.from_values(r["design"], n_sails=2, constants=K)
+    # the study's own model (its aerodynamics section, the fitted model by default)
+    k = model_constants(load_study(periodic_result.parent / "study.yaml"))
+    design = Design.from_values(r["design"], n_sails=2, constants=k)
     terms = orbit_check.tilt_terms(design, 6)
     o = r["orbits"][1]
-    v_sail = float(dm.wind_at_height_m_s(o["wind_speed_m_s"], terms.sail_height_m, K))
-    q = terms.parameters(v_sail, o["neutral_tilt_rad"], 1.225, K.generator_efficiency)
+    v_sail = float(dm.wind_at_height_m_s(o["wind_speed_m_s"], terms.sail_height_m, k))
+    q = terms.parameters(v_sail, o["neutral_tilt_rad"], 1.225, k.generator_efficiency)
     T = o["period_s"]
-    guard = guard_amplitude_rad(math.radians(10.0), K)
+    guard = guard_amplitude_rad(math.radians(10.0), k)
     x = [o["tilt_rad"][0], o["tilt_rate_rad_s"][0], 0.0, 0.0]
 
     def rhs(_t, y):
-        u = dm.closed_loop_windage(y[:2], o["windage_max"], guard, q, K)
-        dx = dm.tilt_rhs(y[:2], u, q, K)
-        aero = dm.aero_moment_Nm(y[0], y[1], u, q, K) * y[1]
+        u = dm.closed_loop_windage(y[:2], o["windage_max"], guard, q, k)
+        dx = dm.tilt_rhs(y[:2], u, q, k)
+        aero = dm.aero_moment_Nm(y[0], y[1], u, q, k) * y[1]
         loss = q[2] * y[1] ** 2 + q[3] * y[1] * math.tanh(y[1] / dm.FRICTION_RATE_RAD_S)
         return [dx[0], dx[1], aero, loss]
     x = solve_ivp(rhs, (0.0, T), x, method="DOP853", rtol=1e-11, atol=1e-13).y[:, -1]

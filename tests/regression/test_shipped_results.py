@@ -26,16 +26,50 @@ the starts that are not kept depend on rounding (another CPU's libm took a quasi
 design the same)."""
 
 
-def _close(a, b, where="", abs_tol=1e-9):
+def _scale_of(values) -> float:
+    """The largest magnitude among the numbers of a list (0 when it has none)."""
+    nums = [abs(v) for v in values if isinstance(v, int | float) and not isinstance(v, bool)]
+    return max(nums, default=0.0)
+
+
+def _close(a, b, where="", abs_tol=ABS_TOL):
+    """a equals b: strings, ints and keys exactly, floats to REL_TOL of their own magnitude or
+    of the magnitude of what they belong to. A float in a list of numbers (an orbit's tilt at
+    its nodes, the power per bin) is compared to REL_TOL of the list's largest entry, an entry
+    of a list of records (the schedule per bin) to REL_TOL of that field's largest value over
+    the records, and a constraint row's value or margin to REL_TOL of max(1, |bounds|) in its
+    unit: a figure near zero (an orbit's node at its turning point, a collocation residual, a
+    margin of 2e-4 /s to a 0.5 /s rate limit) is as well determined as its vector's scale, not
+    to its own last digits (measured: another derivative code moved such a margin by 1.4e-7
+    /s and a 3 m/s node's tilt by 7e-9 rad, with the design the same to 2.4e-6)."""
     if isinstance(a, dict):
         assert set(a) == set(b), f"{where}: keys differ"
+        row_tol = abs_tol
+        if "unit" in b and ("lower" in b or "upper" in b):  # a constraint row
+            row_tol = max(abs_tol, REL_TOL * max(1.0, _scale_of([b.get("lower"),
+                                                                b.get("upper")])))
         for k in a:
             if k not in MACHINE_DEPENDENT:
-                _close(a[k], b[k], f"{where}.{k}", abs_tol)
+                _close(a[k], b[k], f"{where}.{k}", row_tol)
     elif isinstance(a, list):
         assert len(a) == len(b), f"{where}: lengths differ"
+        if all(isinstance(r, dict) for r in b) and b:
+            keys = set().union(*b)
+            field_tol = {k: max(abs_tol, REL_TOL * _scale_of([r.get(k) for r in b]))
+                         for k in keys}
+            for i, (x, y) in enumerate(zip(a, b, strict=True)):
+                assert set(x) == set(y), f"{where}[{i}]: keys differ"
+                row_tol = abs_tol
+                if "unit" in y and ("lower" in y or "upper" in y):
+                    row_tol = max(abs_tol, REL_TOL * max(1.0, _scale_of([y.get("lower"),
+                                                                        y.get("upper")])))
+                for k in x:
+                    if k not in MACHINE_DEPENDENT:
+                        _close(x[k], y[k], f"{where}[{i}].{k}", max(row_tol, field_tol[k]))
+            return
+        list_tol = max(abs_tol, REL_TOL * _scale_of(b))
         for i, (x, y) in enumerate(zip(a, b, strict=True)):
-            _close(x, y, f"{where}[{i}]", abs_tol)
+            _close(x, y, f"{where}[{i}]", list_tol)
     elif isinstance(a, float) or isinstance(b, float):
         assert math.isclose(a, b, rel_tol=REL_TOL, abs_tol=abs_tol), f"{where}: {a} != {b}"
     else:

@@ -53,6 +53,10 @@ from .spec import (
 )
 
 _CACHE_SIZE = 8
+POLISH_TOL = 1e-11
+"""IPOPT's tolerance of a polishing re-solve of a converged periodic end: at the default 1e-8
+a nearly flat direction (a weak bin's preload) was left 2.4e-5 (relative) apart between two
+CPUs' libm kernels, the objective the same to 1e-11."""
 ACTIVE_TOL = 1e-3
 """Rows and bounds within this (scaled, relative above 1) of a bound may carry a multiplier: a
 solve's sensitivities and the certificate's KKT re-check (``sailopt.studies.duals``) use the
@@ -263,7 +267,7 @@ class DesignNLP:
         self.model = ca.Function("design_model", [xs, p],
                                  [g_phys, *[outputs[n] for n in names]])
         self._options = ipopt_options or {}
-        self._solvers: dict = {}  # IPOPT by warm (bool); "kkt": the KKT derivatives
+        self._solvers: dict = {}  # IPOPT by (warm, polish); "kkt", "derivatives": Functions
 
     def objective(self, outputs: dict, x):
         """The NLP's objective (scaled by :attr:`objective_scale`) from the model's outputs at
@@ -291,22 +295,37 @@ class DesignNLP:
         ipopt.update(self._options)
         return ipopt
 
-    def solver(self, warm: bool) -> ca.Function:
+    def solver(self, warm: bool, polish: bool = False) -> ca.Function:
         """The IPOPT solver (:meth:`ipopt_options`); the periodic model has one (its build
-        dominates a solve)."""
+        dominates a solve) and a polishing one (:data:`POLISH_TOL`) on the same derivative
+        Functions."""
         warm = warm or self.spec.periodic
-        if warm not in self._solvers:
-            options = {"ipopt": self.ipopt_options(warm), "print_time": False}
+        key = (warm, polish)
+        if key not in self._solvers:
+            ipopt = self.ipopt_options(warm)
+            if polish:
+                # from a converged end: a barrier near its own complementarity, so IPOPT does
+                # not first re-centre away from the active bounds (μ_init 1e-6 took 51
+                # iterations on one end, 3 on others)
+                ipopt |= {"tol": POLISH_TOL, "acceptable_tol": 100.0 * POLISH_TOL,
+                          "mu_init": 0.1 * POLISH_TOL}
+            options = {"ipopt": ipopt, "print_time": False}
             if self.spec.periodic:
-                # one bin's derivatives, mapped by the chain rule: CasADi's of the inlined
-                # graph took 58 s to build (module docstring of bin_derivatives)
-                from .bin_derivatives import periodic_derivatives
+                options |= self._periodic_derivatives()
+            self._solvers[key] = ca.nlpsol("design", "ipopt", self.nlp, options)
+        return self._solvers[key]
 
-                options |= periodic_derivatives(self.spec, build_expressions, self.objective,
-                                                self.x_scale, self.row_scale,
-                                                self.layout.bin_slice)
-            self._solvers[warm] = ca.nlpsol("design", "ipopt", self.nlp, options)
-        return self._solvers[warm]
+    def _periodic_derivatives(self) -> dict:
+        """IPOPT's Jacobian and Hessian Functions of the periodic NLP: one bin's derivatives,
+        mapped by the chain rule (CasADi's of the inlined graph took 58 s to build: module
+        docstring of :mod:`.bin_derivatives`), built once."""
+        if "derivatives" not in self._solvers:
+            from .bin_derivatives import periodic_derivatives
+
+            self._solvers["derivatives"] = periodic_derivatives(
+                self.spec, build_expressions, self.objective, self.x_scale, self.row_scale,
+                self.layout.bin_slice)
+        return self._solvers["derivatives"]
 
     def row_bounds(self, limits: dict) -> tuple[np.ndarray, np.ndarray]:
         """(lower, upper) of every row, scaled (divided by :attr:`row_scale`), limit names
@@ -347,9 +366,10 @@ class DesignNLP:
         return bk.to_numpy(res[0]), outs
 
     def solve(self, site, limits: dict, bounds: dict, x0_phys, lam_x0=None, lam_g0=None,
-              warm: bool = False) -> DesignSolution:
+              warm: bool = False, polish: bool = False) -> DesignSolution:
         """One IPOPT solve from x0 (physical); status "optimal" only on Solve_Succeeded or
-        Solved_To_Acceptable_Level. ``site`` a :class:`Site` (or its vector)."""
+        Solved_To_Acceptable_Level. ``site`` a :class:`Site` (or its vector). ``polish``: to
+        :data:`POLISH_TOL` (a converged end's nearly flat directions pinned)."""
         params = Site.of(site).vector()
         lbx, ubx = self.x_bounds(bounds)
         lbg, ubg = self.row_bounds(limits)
@@ -359,7 +379,7 @@ class DesignNLP:
         use_warm = warm and lam_x0 is not None and lam_g0 is not None
         if use_warm:
             args.update(lam_x0=lam_x0, lam_g0=lam_g0)
-        solver = self.solver(use_warm)
+        solver = self.solver(use_warm, polish)
         t0 = time.perf_counter()
         sol = solver(**args)
         wall = time.perf_counter() - t0

@@ -16,7 +16,7 @@ from sailopt.physics.tilt import breakdown_angle_rad
 
 from . import periodic as dp
 from .layout import bin_name
-from .nlp import ACTIVE_TOL, DesignNLP, design_nlp, tilt_terms_of
+from .nlp import ACTIVE_TOL, POLISH_TOL, DesignNLP, design_nlp, tilt_terms_of
 from .orbits import StageRecord, best_orbits
 from .quasi_static import STABILITY_ROW, amplitude_cap_rad
 from .rows import WORK_ROW_J
@@ -241,6 +241,12 @@ def _solve_one(spec, site, limits, bounds, design0, stages, relax_force) -> Desi
     nlp = design_nlp(spec)
     if spec.periodic:
         final = _solve_periodic(spec, site, limits, bounds, design0, stages)
+        if final.ok:
+            polished = nlp.solve(site, limits, bounds, final.x, final.lam_x, final.lam_g,
+                                 warm=True, polish=True)
+            stages.append((f"polished to IPOPT tol {POLISH_TOL:g}", polished))
+            # an end that does not polish is kept as IPOPT left it (its stage says so)
+            final = polished if polished.ok else final
         final = final.with_changes(quasi_static=stages[0][1])
         if final.ok:
             final = settle_flat_directions(nlp, final, site)
