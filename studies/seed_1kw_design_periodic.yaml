@@ -26,7 +26,7 @@ periodic: {n_intervals: 16, degree: 3, period_min_s: 1.0, period_max_s: 12.0,
            tilt_rate_max_rad_s: 20.0}
 n_sails: [2]                        # the quasi-static study finds 2 best; one NLP per count
 n_wind_directions: 12
-aerodynamics: {model: ring_wing, stall_model: seed}   # the placeholder model of its committed result (not yet re-run on the fitted model)
+aerodynamics: {model: fitted, stall_model: data}   # fitted to the disc- and ring-wing data (issue 19); scenario AEPs from its quasi-static twin (README)
 bins: {first_m_s: 1.0, last_m_s: 12.0, width_m_s: 1.0}   # 12 m/s: ASSUMPTION, fold above
 bounds:
   outer_diameter_m: [2.0, 8.0]      # 8 m: largest practical sail (as in seed_1kw_sizing)
