@@ -26,6 +26,16 @@ the starts that are not kept depend on rounding (another CPU's libm took a quasi
 design the same)."""
 
 
+IPOPT_SUCCESS = {"Solve_Succeeded", "Solved_To_Acceptable_Level"}
+"""IPOPT's two converged ends: which of them a solve reports is a record of its last
+iterations (a polish reached 1e-11 on one CPU and stopped at the acceptable level on another,
+the design the same), so the test compares that it converged, not the word."""
+
+
+def _converged(status):
+    return "converged" if status in IPOPT_SUCCESS else status
+
+
 def _scale_of(values) -> float:
     """The largest magnitude among the numbers of a list (0 when it has none)."""
     nums = [abs(v) for v in values if isinstance(v, int | float) and not isinstance(v, bool)]
@@ -70,6 +80,8 @@ def _close(a, b, where="", abs_tol=ABS_TOL):
         list_tol = max(abs_tol, REL_TOL * _scale_of(b))
         for i, (x, y) in enumerate(zip(a, b, strict=True)):
             _close(x, y, f"{where}[{i}]", list_tol)
+    elif where.endswith(("solver.status", "return_status")):
+        assert _converged(a) == _converged(b), f"{where}: {a!r} != {b!r}"
     elif isinstance(a, float) or isinstance(b, float):
         assert math.isclose(a, b, rel_tol=REL_TOL, abs_tol=abs_tol), f"{where}: {a} != {b}"
     else:
