@@ -216,8 +216,14 @@ def _check_design(result: dict, study, tables: dict) -> list[Check]:
                              upper=bound * (1 + 1e-9), unit="W"))
     aep = float(wind.aep_method_of_bins_J(col["wind_speed_m_s"], col["power_W"],
                                           build.site_cdf(study.site)))
-    checks.append(_reproduced("AEP from the power per bin", aep,
-                              _number(result["kpis"], "aep_J", "kpis"), "J"))
+    # power_per_bin is the design's own (nominal) schedule; a robust design's aep_J is its
+    # objective over the scenarios (expected or worst case), its nominal AEP is aep_nominal_J
+    if study.aerodynamics.objective == "nominal":
+        checks.append(_reproduced("AEP from the power per bin", aep,
+                                  _number(result["kpis"], "aep_J", "kpis"), "J"))
+    else:
+        checks.append(_reproduced("nominal AEP from the power per bin", aep,
+                                  _number(result["kpis"], "aep_nominal_J", "kpis"), "J"))
     if study.power_model == "periodic":
         checks += _check_orbits(result, study, design)
     return checks
