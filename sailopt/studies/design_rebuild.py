@@ -42,6 +42,11 @@ class RebuildError(ValueError):
     """result.json does not hold what the rebuild needs (named in the message)."""
 
 
+def _real(value) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool) \
+        and math.isfinite(value)
+
+
 def _f(value, where: str) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
         raise RebuildError(f"{where} is not a finite number")
@@ -192,7 +197,11 @@ multipliers are less accurate than primal figures (as the duals' certificate).""
 def aero_sensitivity_checks(result: dict, spec, inputs, again: dn.DesignSolution | None) -> list:
     """The stored ``aero_sensitivities`` recomputed as ∂L/∂c at the KKT re-solve's optimum with
     its multipliers (:func:`sailopt.studies.design.aero_sensitivity_record`), compared constant
-    by constant; a design with none (ring_wing model, periodic, unconverged) must store none."""
+    by constant; a design with none (ring_wing model, periodic, unconverged) must store none.
+    Each entry must hold exactly the writer's fields, its numbers as numbers; d objective / d
+    constant within :data:`AERO_SENSITIVITY_REL`, the constant's value to 1e-9 and the
+    elasticity exactly (1e-5) d × value / objective of the stored d, so an elasticity cannot be
+    edited within the multipliers' tolerance."""
     from .design import aero_sensitivity_record
     from .recompute import Check
 
@@ -204,29 +213,42 @@ def aero_sensitivity_checks(result: dict, spec, inputs, again: dn.DesignSolution
     if not fresh:
         return []
     floor = AERO_SENSITIVITY_REL * max(abs(r["d_objective_d_constant"]) for r in fresh)
+    # the objective the elasticities divide by, at the re-solve's optimum (the stored design's
+    # to 1e-6, the KKT check above): a stored elasticity is d * value / objective of its own d
+    objective = float(again.outputs["aep_J"]) if spec.objective == "aep" else None
     worst, bad = 0.0, []
     for s, f in zip(stored, fresh, strict=True):
-        if not isinstance(s, dict) or s.get("constant") != f["constant"] \
-                or s.get("unit") != f["unit"]:
-            bad.append(f"aero_sensitivities: {f['constant']} expected")
+        c = f["constant"]
+        if not isinstance(s, dict) or s.get("constant") != c or s.get("unit") != f["unit"]:
+            bad.append(f"aero_sensitivities: {c} expected")
             continue
-        try:
-            err = abs(float(s["d_objective_d_constant"]) - f["d_objective_d_constant"])
-            value_ok = math.isclose(float(s["value"]), f["value"], rel_tol=1e-9, abs_tol=1e-12)
-            el_s, el_f = s.get("elasticity"), f["elasticity"]
-            el_ok = (el_s is None) == (el_f is None) and (
-                el_f is None or abs(float(el_s) - el_f) <= AERO_SENSITIVITY_REL * abs(el_f)
-                + floor * abs(f["value"]) / max(abs(float(
-                    result["kpis"]["aep_J"])), 1e-12))
-        except (KeyError, TypeError, ValueError):
-            bad.append(f"aero_sensitivities: {f['constant']} malformed")
+        if set(s) != set(f):  # a field the writer does not write is not a figure check has
+            bad += [f"aero_sensitivities: {c}.{k}: recorded, but not a figure this result has"
+                    for k in sorted(set(s) - set(f))]
+            bad += [f"aero_sensitivities: {c}.{k}: missing" for k in sorted(set(f) - set(s))]
             continue
+        d_s, v_s, el_s, el_f = (s["d_objective_d_constant"], s["value"], s["elasticity"],
+                                f["elasticity"])
+        numbers = [d_s, v_s] + ([] if el_s is None else [el_s])
+        if not all(_real(x) for x in numbers):
+            bad.append(f"aero_sensitivities: {c} malformed (not a number)")
+            continue
+        err = abs(float(d_s) - f["d_objective_d_constant"])
         tol = AERO_SENSITIVITY_REL * abs(f["d_objective_d_constant"]) + floor
         worst = max(worst, err / tol if tol > 0 else 0.0)
-        if err > tol or not value_ok or not el_ok:
-            bad.append(f"aero_sensitivities: {f['constant']} stored "
-                       f"{s.get('d_objective_d_constant')!r}, recomputed "
+        if err > tol:
+            bad.append(f"aero_sensitivities: {c} stored {d_s!r}, recomputed "
                        f"{f['d_objective_d_constant']:.6g} {f['unit']}")
+        if not math.isclose(float(v_s), f["value"], rel_tol=1e-9, abs_tol=1e-12):
+            bad.append(f"aero_sensitivities: {c}.value stored {v_s!r}, the model's "
+                       f"{f['value']!r}")
+        if (el_s is None) != (el_f is None) or (el_f is not None and not math.isclose(
+                float(el_s), float(d_s) * float(v_s) / objective, rel_tol=1e-5,
+                abs_tol=1e-12)):
+            bad.append(f"aero_sensitivities: {c}.elasticity stored {el_s!r}, recomputed "
+                       + ("null" if el_f is None else
+                          f"{float(d_s) * float(v_s) / objective:.6g} (d objective / d "
+                          "constant x value / objective)"))
     checks = [Check(b, 0.0, None, "-", False) for b in bad[:8]]
     checks.append(Check(f"aerodynamic sensitivities recomputed from the KKT re-solve's "
                         f"multipliers ({len(fresh)} constants)", worst, 1.0,
