@@ -275,10 +275,14 @@ def test_leg_rate_bound_is_the_largest_leg_rate(small_solution):
                 for a in np.linspace(0.0, 2.0 * math.pi, 3601))
     assert sol.value("leg_rate_max_m_rad") == pytest.approx(dense, rel=1e-6)
     assert sol.value("leg_rate_max_m_rad") >= dense * (1 - 1e-9)
+    # at IPOPT's own end (the study keeps a better optimum: its weak bins' retry at rest)
+    from sailopt.problems.design.solution import tighten_leg_rate_bound
+
     nlp = dn.design_nlp(SMALL)
     raw = nlp.solve(PARAMS, LIMITS, BOUNDS, dn.initial_guess(nlp, START, PARAMS, BOUNDS, LIMITS))
-    assert raw.ok and raw.value("leg_rate_max_m_rad") >= sol.value("leg_rate_max_m_rad")
-    assert sol.objective_value == pytest.approx(raw.objective_value, rel=1e-12)
+    tight = tighten_leg_rate_bound(nlp, raw, PARAMS)
+    assert raw.ok and raw.value("leg_rate_max_m_rad") >= tight.value("leg_rate_max_m_rad")
+    assert tight.objective_value == pytest.approx(raw.objective_value, rel=1e-12)
 
 
 def test_warm_start_needs_fewer_iterations(small_solution):
@@ -377,14 +381,19 @@ def test_slow_actuator_lengthens_the_period():
 def test_quasi_static_multistart_keeps_the_best_and_reproduces_its_first_start(small_solution):
     """n_starts runs the quasi-static NLP from the study's start and from perturbed start designs:
     start 1 is exactly the single-start solve (same start, same solver), the kept end is the
-    best converged objective of all starts, and every start's stages are listed."""
+    best converged objective of all starts (the earliest of ends tied within SAME_OPTIMUM_REL),
+    and every start's stages are listed."""
     multi = dn.solve_design(SMALL, PARAMS, LIMITS, BOUNDS, START, n_starts=3)
     assert len(multi.starts) == 3 and sum(s["kept"] for s in multi.starts) == 1
     assert multi.starts[0]["objective"] == small_solution.objective_value
     best = max(s["objective"] for s in multi.starts if s["objective"] is not None)
-    assert multi.objective_value == best
-    objectives = [s["objective"] for s in multi.starts]
-    assert [s["kept"] for s in multi.starts].index(True) == objectives.index(best)
+    from sailopt.problems.design.strategy import SAME_OPTIMUM_REL
+
+    # of the ends within SAME_OPTIMUM_REL of the best (one optimum), the earliest is kept
+    tied = [k for k, s in enumerate(multi.starts) if s["objective"] is not None
+            and s["objective"] >= best - SAME_OPTIMUM_REL * abs(best)]
+    assert multi.objective_value == multi.starts[tied[0]]["objective"]
+    assert [s["kept"] for s in multi.starts].index(True) == tied[0]
     assert {st["stage"].split(":")[0] for st in multi.stages} == {"start 1", "start 2",
                                                                   "start 3"}
 

@@ -241,12 +241,6 @@ def _solve_one(spec, site, limits, bounds, design0, stages, relax_force) -> Desi
     nlp = design_nlp(spec)
     if spec.periodic:
         final = _solve_periodic(spec, site, limits, bounds, design0, stages)
-        if final.ok:
-            polished = nlp.solve(site, limits, bounds, final.x, final.lam_x, final.lam_g,
-                                 warm=True, polish=True)
-            stages.append((f"polished to IPOPT tol {POLISH_TOL:g}", polished))
-            # an end that does not polish is kept as IPOPT left it (its stage says so)
-            final = polished if polished.ok else final
         final = final.with_changes(quasi_static=stages[0][1])
         if final.ok:
             final = settle_flat_directions(nlp, final, site)
@@ -379,6 +373,12 @@ def _solve_periodic(spec, site, limits, bounds, design0, stages) -> DesignSoluti
     lam_x[:nlp.layout.n_design] = 0.0
     final = nlp.solve(site, limits, bounds, orbits.x, lam_x, orbits.lam_g, warm=True)
     stages.append(("design free, warm from the orbits", final))
+    if final.ok:
+        polished = nlp.solve(site, limits, bounds, final.x, final.lam_x, final.lam_g,
+                             warm=True, polish=True)
+        stages.append((f"polished to IPOPT tol {POLISH_TOL:g}", polished))
+        # an end that does not polish is kept as IPOPT left it (its stage says so)
+        final = polished if polished.ok else final
     return final
 
 
