@@ -79,6 +79,19 @@ def _bench_design(quick: bool) -> dict:
                         n_extra_starts=0 if quick else 6)
 
 
+@benchmark("design_ipopt_vs_slsqp_exact")
+def _bench_design_exact(quick: bool) -> dict:
+    """The quasi-static comparison of ``design_ipopt_vs_slsqp`` from the same starts, SLSQP
+    given CasADi's exact gradient and Jacobian (issue 18); no bin-count growth rows."""
+    from ..studies.design import problem_inputs
+    from .design import bench_design
+
+    specs, params, limits, bounds, start = problem_inputs(_shipped("seed_1kw_design"))
+    spec = max(specs, key=lambda s: s.n_sails)
+    return bench_design(spec, params, limits, bounds, start, bin_counts=(),
+                        n_extra_starts=0 if quick else 6, gradients="exact")
+
+
 @benchmark("periodic_design_ipopt_vs_slsqp")
 def _bench_periodic_design(quick: bool) -> dict:
     from ..studies.design import problem_inputs
@@ -152,6 +165,22 @@ def _bench_pareto(quick: bool) -> dict:
     out["iteration_ratio_cold_over_warm"] = out["cold_iterations"] / max(out["warm_iterations"], 1)
     out["target_ratio"] = 2.0
     return out
+
+
+@benchmark("pareto_nsga2_vs_epsilon")
+def _bench_pareto_nsga2(quick: bool) -> dict:
+    """NSGA-II (pymoo, population 100) against the ε-constraint front of ``pareto_aep_cost`` on
+    hypervolume, given 20× (quick: 2×, a 4-point front) the front's wall time (issue 18);
+    skipped without pymoo (the ``bench`` extra)."""
+    from .pareto_nsga import SKIP_REASON, bench_nsga2_vs_epsilon, pymoo_available
+
+    if not pymoo_available():  # before any model is built
+        return {"status": "skipped", "reason": SKIP_REASON}
+    study = _shipped("pareto_aep_cost")
+    if quick:
+        study = study.model_copy(update={"pareto": study.pareto.model_copy(
+            update={"n_points": 4})})
+    return bench_nsga2_vs_epsilon(study, time_factor=2.0 if quick else 20.0)
 
 
 def machine_info() -> dict:

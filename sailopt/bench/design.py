@@ -1,6 +1,7 @@
-"""Benchmarks of the design NLP: IPOPT with exact derivatives against SciPy's SLSQP with
-finite-difference gradients on the same CasADi model functions, from the same start with the
-same constraints; the growth of the quasi-static NLP's time with the number of wind bins."""
+"""Benchmarks of the design NLP: IPOPT with exact derivatives against SciPy's SLSQP, given
+finite-difference gradients or CasADi's exact gradient and Jacobian, on the same CasADi model
+functions, from the same start with the same constraints; the growth of the quasi-static NLP's
+time with the number of wind bins."""
 
 from __future__ import annotations
 
@@ -14,35 +15,54 @@ from sailopt import backend as bk
 
 from ..problems import design as dn
 
+GRADIENTS = ("finite_differences", "exact")
+
 
 class _TimeUp(Exception):
     """Raised inside SLSQP's constraint function once its time limit has passed."""
 
 
 def slsqp(nlp: dn.DesignNLP, params, limits, bounds, x0_phys, time_limit_s: float | None = None,
-          max_iterations: int = 500) -> dict:
-    """SLSQP (finite-difference gradients) on the NLP's own scaled f and g from x0; stopped
-    after ``time_limit_s`` (s) if given (reported as such, with the point reached)."""
+          max_iterations: int = 500, gradients: str = "finite_differences") -> dict:
+    """SLSQP on the NLP's own scaled f and g from x0; stopped after ``time_limit_s`` (s) if
+    given (reported as such, with the point reached). ``gradients``: ``"finite_differences"``
+    (SciPy's forward differences, one model evaluation per point) or ``"exact"`` (CasADi's
+    objective gradient and constraint Jacobian of the same scaled f and g, built once here)."""
     from scipy.optimize import minimize
 
-    fg_fn = ca.Function("fg", [nlp.nlp["x"], nlp.nlp["p"]], [nlp.nlp["f"], nlp.nlp["g"]])
+    if gradients not in GRADIENTS:
+        raise ValueError(f"gradients must be one of {GRADIENTS}, got {gradients!r}")
+    exact = gradients == "exact"
+    params = dn.Site.of(params).vector()  # a Site or its vector
+    xs, p, f_expr, g_expr = (nlp.nlp[k] for k in ("x", "p", "f", "g"))
+    fg_fn = ca.Function("fg", [xs, p], [f_expr, g_expr])
+    # the derivatives of the very expressions IPOPT is given (scaled as the NLP is)
+    grad_fn = (ca.Function("fg_grad", [xs, p], [f_expr, g_expr, ca.gradient(f_expr, xs),
+                                                  ca.jacobian(g_expr, xs)])
+               if exact else None)
     lbx, ubx = nlp.x_bounds(bounds)
     lbg, ubg = nlp.row_bounds(limits)
     start = time.perf_counter()
     last = {"z": np.clip(x0_phys, lbx, ubx) / nlp.x_scale, "iterations": 0}
-    cache: dict[bytes, tuple[float, np.ndarray]] = {}
+    cache: dict[bytes, tuple] = {}
 
-    def fg(z) -> tuple[float, np.ndarray]:
+    def fg(z) -> tuple:
         # SciPy differences f, the equality and the inequality rows separately at the same
-        # points: one model evaluation per point keeps the baseline from paying 3x for that
+        # points: one model evaluation per point keeps the baseline from paying 3x for that;
+        # with exact gradients one evaluation gives f, g, grad f and the Jacobian
         key = np.asarray(z, dtype=float).tobytes()
         if key not in cache:
             if time_limit_s is not None and time.perf_counter() - start > time_limit_s:
                 raise _TimeUp
             if len(cache) > 4 * len(lbx):
                 cache.clear()
-            f_val, g_val = fg_fn(z, params)
-            cache[key] = (float(f_val), bk.to_numpy(g_val).ravel())
+            if exact:
+                f_val, g_val, df, jg = grad_fn(z, params)
+                cache[key] = (float(f_val), bk.to_numpy(g_val).ravel(),
+                              bk.to_numpy(df).ravel(), np.array(ca.densify(jg)))
+            else:
+                f_val, g_val = fg_fn(z, params)
+                cache[key] = (float(f_val), bk.to_numpy(g_val).ravel())
         return cache[key]
 
     def g(z):
@@ -50,9 +70,13 @@ def slsqp(nlp: dn.DesignNLP, params, limits, bounds, x0_phys, time_limit_s: floa
 
     fin_hi, fin_lo = np.isfinite(ubg), np.isfinite(lbg)
     eq = fin_hi & fin_lo & (ubg == lbg)
+    hi_in, lo_in = fin_hi & ~eq, fin_lo & ~eq
     cons = [{"type": "eq", "fun": lambda z: g(z)[eq] - ubg[eq]},
             {"type": "ineq", "fun": lambda z: np.concatenate(
-                [(ubg - g(z))[fin_hi & ~eq], (g(z) - lbg)[fin_lo & ~eq]])}]
+                [(ubg - g(z))[hi_in], (g(z) - lbg)[lo_in]])}]
+    if exact:
+        cons[0]["jac"] = lambda z: fg(z)[3][eq]
+        cons[1]["jac"] = lambda z: np.vstack([-fg(z)[3][hi_in], fg(z)[3][lo_in]])
 
     def keep(z):
         last["z"], last["iterations"] = np.array(z), last["iterations"] + 1
@@ -60,6 +84,7 @@ def slsqp(nlp: dn.DesignNLP, params, limits, bounds, x0_phys, time_limit_s: floa
     timed_out, message, success = False, "", False
     try:
         res = minimize(lambda z: fg(z)[0], last["z"], method="SLSQP",
+                       jac=(lambda z: fg(z)[2]) if exact else None,
                        constraints=cons, callback=keep,
                        bounds=list(zip(lbx / nlp.x_scale, ubx / nlp.x_scale, strict=True)),
                        options={"maxiter": max_iterations, "ftol": 1e-10})
@@ -72,7 +97,8 @@ def slsqp(nlp: dn.DesignNLP, params, limits, bounds, x0_phys, time_limit_s: floa
     x = z * nlp.x_scale
     g_end = bk.to_numpy(fg_fn(z, params)[1]).ravel()
     viol = float(np.max(np.concatenate([[0.0], (g_end - ubg)[fin_hi], (lbg - g_end)[fin_lo]])))
-    return {"success": success, "message": message, "iterations": iterations,
+    return {"gradients": gradients, "success": success, "message": message,
+            "iterations": iterations,
             "stopped_at_time_limit": timed_out, "wall_time_s": wall,
             "objective": dn.objective_of(nlp.spec, x, nlp.evaluate(x, params)[1]),
             "max_constraint_violation_scaled": viol}
@@ -90,20 +116,22 @@ def _comparison(nlp, ipopt: dn.DesignSolution, other: dict) -> dict:
 
 
 def bench_design(spec: dn.DesignSpec, params, limits, bounds, design0,
-                 bin_counts=(5, 10, 20, 40), n_extra_starts: int = 2) -> dict:
-    """The quasi-static NLP: IPOPT against SLSQP from the same start (module docstring), from
+                 bin_counts=(5, 10, 20, 40), n_extra_starts: int = 2,
+                 gradients: str = "finite_differences") -> dict:
+    """The quasi-static NLP: IPOPT against SLSQP (its ``gradients``, :func:`slsqp`) from the
+    same start (module docstring), from
     the study's start and from ``n_extra_starts`` perturbed start designs
     (:func:`design.perturbed_designs` through :func:`design.initial_guess`: SLSQP's
     iteration count is sensitive to its path, so one start is one sample); the ratio
     reported is the median over the starts where both converged to the same optimum (objectives
     within 1e-4 relative). Plus the wall time at ``bin_counts`` wind bins and the
-    least-squares exponent of time vs bins."""
+    least-squares exponent of time vs bins (none when ``bin_counts`` is empty)."""
     nlp = dn.design_nlp(spec)
     runs = []
     for i, design in enumerate(dn.perturbed_designs(design0, n_extra_starts)):
         start = dn.initial_guess(nlp, design, params, bounds, limits)
         c = _comparison(nlp, nlp.solve(params, limits, bounds, start),
-                        slsqp(nlp, params, limits, bounds, start))
+                        slsqp(nlp, params, limits, bounds, start, gradients=gradients))
         c["start"] = "study" if i == 0 else f"perturbed {i}"
         c["same_optimum"] = bool(
             c["ipopt"]["status"] in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
@@ -111,11 +139,33 @@ def bench_design(spec: dn.DesignSpec, params, limits, bounds, design0,
             and abs(c["objective_difference"]) <= 1e-4 * abs(c["ipopt"]["objective"]))
         runs.append(c)
     agreed = [c["wall_time_ratio_slsqp_over_ipopt"] for c in runs if c["same_optimum"]]
+    sign = 1.0 if spec.objective == "aep" else -1.0  # > 0: SLSQP's end is the better one
+    better = [sign * c["objective_difference"] / abs(c["ipopt"]["objective"]) for c in runs
+              if c["ipopt"]["status"] in dn.SUCCESS and c["slsqp"]["success"]]
+    pick = max if spec.objective == "aep" else min
     out = {"starts": runs, "n_same_optimum": len(agreed),
+           # where the two end in different basins: which one is better, and what a multi-start
+           # of each over the same starts keeps (its best end) in what total time
+           "n_slsqp_better": sum(b > 1e-4 for b in better),
+           "n_ipopt_better": sum(b < -1e-4 for b in better),
+           "best_objective_ipopt": pick((c["ipopt"]["objective"] for c in runs
+                                         if c["ipopt"]["status"] in dn.SUCCESS), default=None),
+           "best_objective_slsqp": pick((c["slsqp"]["objective"] for c in runs
+                                         if c["slsqp"]["success"]), default=None),
+           "total_wall_time_s_ipopt": sum(c["ipopt"]["wall_time_s"] for c in runs),
+           "total_wall_time_s_slsqp": sum(c["slsqp"]["wall_time_s"] for c in runs),
+           "median_s_per_iteration_ipopt": float(np.median(
+               [c["ipopt"]["wall_time_s"] / max(c["ipopt"]["iterations"], 1) for c in runs])),
+           "median_s_per_iteration_slsqp": float(np.median(
+               [c["slsqp"]["wall_time_s"] / max(c["slsqp"]["iterations"], 1) for c in runs])),
            "median_wall_time_ratio_slsqp_over_ipopt": float(np.median(agreed)) if agreed
            else None,
            "min_wall_time_ratio_slsqp_over_ipopt": float(min(agreed)) if agreed else None,
-           "target_ratio": 20.0}
+           "slsqp_gradients": gradients,
+           # issue 18's target is for the finite-difference baseline; the exact one is a reference
+           "target_ratio": 20.0 if gradients == "finite_differences" else None}
+    if not bin_counts:
+        return out
     growth = []
     for nbins in bin_counts:
         speeds = tuple(np.linspace(spec.bin_speeds_m_s[0], spec.bin_speeds_m_s[-1], nbins))
