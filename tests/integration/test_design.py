@@ -245,9 +245,12 @@ def test_small_design_converges_and_audit_passes(small_solution):
     """The free small design is optimal, satisfies every row, respects κ by SVD, and every bin's
     power passes the audit (C_P below Betz and the drag-device bound on the planform area)."""
     from sailopt.problems.audit import audit_power
+    from sailopt.studies.design import solution_constraints
 
     sol = small_solution
-    assert sol.ok and not sol.violations()
+    # every row within IPOPT's tolerance, 1e-6 of its scale, as result.json records it (an
+    # energy row at its bound ends up to 1e-8 of its 100 J scale over: IPOPT's bound relaxation)
+    assert sol.ok and all(c["satisfied"] for c in solution_constraints(sol, SMALL))
     geom = pf.PlatformGeometry.octahedral(sol.value("upper_side_m"), sol.value("lower_side_m"),
                                           sol.value("platform_height_m"))
     kappa = pf.condition_number(geom, *geom.home_pose)

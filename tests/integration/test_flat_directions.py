@@ -26,8 +26,11 @@ def test_cylinder_lengths_are_the_longest_stroke_that_fits():
     and that one: after the solve L_c is the largest the sampled legs allow (its tightest closed
     side row holds with equality) and L_o = min(2 L_c − d, the leg length limit), every row
     holding; settling again changes nothing (idempotent), and the objective is unchanged."""
+    from sailopt.studies.design import solution_constraints
+
     sol = dn.solve_design(SMALL, PARAMS, LIMITS, BOUNDS, START)
-    assert sol.ok and not sol.violations()
+    # every row within IPOPT's tolerance (1e-6 of its scale), as result.json records it
+    assert sol.ok and all(c["satisfied"] for c in solution_constraints(sol, SMALL))
     closed = _rows(sol, "cylinder's closed and open lengths (closed side)")
     opened = _rows(sol, "cylinder's closed and open lengths (open side)")
     assert min(v - lo for v, lo, _ in closed) == pytest.approx(0.0, abs=1e-12)

@@ -138,7 +138,10 @@ def test_run_and_check_fail_a_design_modelled_without_its_3d_margins(tmp_path, c
     from sailopt.cli import main
 
     study = yaml.safe_load((ROOT / "studies" / "seed_1kw_design.yaml").read_text())
+    # the seeds' ring-wing model, whose stall blend at beta_M is what the margins keep clear of
+    # (the fitted model stalls near 45 deg, far from the 10 deg tilt limit)
     study |= {"name": "no_margins", "n_sails": [2], "n_starts": 1, "verification": "steady",
+              "aerodynamics": {"model": "ring_wing", "stall_model": "seed"},
               "model": dict(study.get("model", {}), verification_margin=0.0,
                             stall_onset_widths=0.0, stability_margin=0.0)}
     path = tmp_path / "no_margins.yaml"

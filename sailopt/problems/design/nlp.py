@@ -290,11 +290,6 @@ class DesignNLP:
             ipopt.update({"warm_start_init_point": "yes", "warm_start_bound_push": 1e-9,
                           "warm_start_mult_bound_push": 1e-9, "warm_start_slack_bound_push":
                           1e-9, "mu_init": 1e-5})
-        if not self.spec.periodic:
-            # IPOPT relaxes every bound by 1e-8 (scaled) and ends binding rows that far outside:
-            # an energy row at its bound then read 1.0001e-6 J over (the rows' tolerance); with
-            # no relaxation the optimum and multipliers are the same and the rows close to 1e-14
-            ipopt["bound_relax_factor"] = 0.0
         if self.spec.periodic:
             ipopt.update({"mu_strategy": "monotone", "mu_init": 1e-6})
         ipopt.update(self._options)
