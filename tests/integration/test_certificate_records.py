@@ -22,10 +22,19 @@ ROOT = Path(__file__).resolve().parents[2]
 
 @pytest.fixture(scope="module")
 def design_dir(tmp_path_factory):
-    """A quasi-static design result written by the current code."""
-    out = tmp_path_factory.mktemp("design") / "seed_1kw_design"
-    assert main(["run", str(ROOT / "studies" / "seed_1kw_design.yaml"), "--out", str(out),
-                 "--quiet"]) == 0
+    """A quasi-static design result written by the current code: the shipped study on the
+    ring-wing aerodynamics, which has no aerodynamic scenarios (these tests are about the duals
+    and the solver records; recomputing the fitted model's five scenario re-solves took about a
+    minute per check, and the scenarios' own edits are tested in test_aero_scenario_tamper)."""
+    import yaml
+
+    base = tmp_path_factory.mktemp("design")
+    study = yaml.safe_load((ROOT / "studies" / "seed_1kw_design.yaml").read_text())
+    study["aerodynamics"] = {"model": "ring_wing", "stall_model": "seed"}
+    path = base / "seed_1kw_design.yaml"
+    path.write_text(yaml.safe_dump(study))
+    out = base / "seed_1kw_design"
+    assert main(["run", str(path), "--out", str(out), "--quiet"]) == 0
     return out
 
 
