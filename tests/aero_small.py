@@ -25,3 +25,14 @@ def small_aero_study(folder: Path, name: str = "aero_small", **aerodynamics) -> 
     path = folder / f"{name}.yaml"
     path.write_text(yaml.safe_dump(study, sort_keys=False))
     return path
+
+
+def check_failures(result_dir: Path, capsys) -> tuple[int, list[str]]:
+    """(exit code of ``sailopt check`` on ``result_dir``, its FAIL lines); no traceback."""
+    from sailopt.cli import main
+
+    capsys.readouterr()
+    rc = main(["check", str(result_dir)])
+    cap = capsys.readouterr()
+    assert "Traceback" not in cap.out + cap.err
+    return rc, [ln for ln in cap.out.splitlines() if "FAIL" in ln]

@@ -23,6 +23,7 @@ from sailopt.studies.certificate import recomputed
 from sailopt.studies.design_rebuild import aero_sensitivity_checks, kkt_resolve, rebuilt_solution
 from sailopt.studies.recompute import compare_bundle, parse_csv, table_differences
 from sailopt.studies.results import csv_text
+from tests.aero_small import check_failures as _check
 from tests.aero_small import small_aero_study
 from tests.result_copies import copy_result as _copy
 from tests.result_copies import edit_result_json as _edit
@@ -46,14 +47,6 @@ def fresh(design_dir):
     result, outcome, skip, _ = recomputed(design_dir)
     spec, inputs, sol, _ = rebuilt_solution(parse_study_dict(result["study"]), result)
     return result, outcome.bundle, skip, spec, inputs, kkt_resolve(spec, inputs, sol)
-
-
-def _check(d, capsys) -> tuple[int, list[str]]:
-    capsys.readouterr()
-    rc = main(["check", str(d)])
-    cap = capsys.readouterr()
-    assert "Traceback" not in cap.out + cap.err
-    return rc, [ln for ln in cap.out.splitlines() if "FAIL" in ln]
 
 
 def _fails(fresh, edit) -> list[str]:

@@ -13,24 +13,11 @@ from sailopt.problems import design as dn
 from sailopt.problems.design.starts import basin_summary
 from sailopt.problems.design.strategy import SAME_OPTIMUM_REL
 from sailopt.reports.document import report_markdown
+from tests.integration.test_design import BOUNDS, LIMITS, START  # test_design's small design
 
 SMALL = dn.DesignSpec(n_sails=1, bin_speeds_m_s=(2.0, 4.0, 6.0, 8.0),
                       tilt_limit_rad=math.radians(10), n_alpha=3)
-BOUNDS = {"outer_diameter_m": (2, 8), "inner_diameter_m": (0.3, 2.5),
-          "section_height_m": (0.3, 1.0), "mast_length_m": (4, 12), "upper_side_m": (0.6, 2),
-          "lower_side_m": (1.0, 3.0), "platform_height_m": (0.5, 2),
-          "stiffness_N_m": (1e3, 1e6), "damping_N_s_m": (1, 1e5),
-          "leg_force_design_N": (0, 2e5), "leg_force_static_N": (0, 1e6),
-          "leg_rate_max_m_rad": (0, 20), "amplitude_rad": (0, math.radians(10)),
-          "windage": (0.1, 1.0), "preload_m": (0, 0.3)}
-LIMITS = {"leg_length_min_m": 0.5, "leg_length_max_m": 3.0, "cylinder_dead_length_m": 0.2,
-          "leg_sampling_margin_m": 0.0, "spring_stroke_m": 0.3, "condition_number_max": 100,
-          "cost_budget": 5000, "aep_min_J": 0, "rest_tilt_eigenvalue_min_rad2_s2": 0.25,
-          "mass_max_kg": 1000}
-START = {"outer_diameter_m": 5, "inner_diameter_m": 1.26, "section_height_m": 0.7,
-         "mast_length_m": 10, "upper_side_m": 1.2, "lower_side_m": 2.0,
-         "platform_height_m": 1.0, "stiffness_N_m": 2e4, "damping_N_s_m": 500,
-         "leg_force_design_N": 1e5, "leg_force_static_N": 1e4, "leg_rate_max_m_rad": 2}
+
 PARAMS = dn.Site(1.225, 3.5, 0.0, 42.0, 1.35, 0.5)
 
 

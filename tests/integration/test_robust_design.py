@@ -17,6 +17,7 @@ from pathlib import Path
 import pytest
 
 from sailopt.cli import main
+from tests.aero_small import check_failures as _check
 from tests.aero_small import small_aero_study
 from tests.result_copies import copy_result as _copy
 from tests.result_copies import edit_result_json as _edit
@@ -42,14 +43,6 @@ def expected_dir(tmp_path_factory) -> Path:
 def worst_dir(tmp_path_factory) -> Path:
     return _run(tmp_path_factory.mktemp("robust"), "aero_worst_case", objective="worst_case",
                 scenarios=BAND)
-
-
-def _check(d, capsys) -> tuple[int, list[str]]:
-    capsys.readouterr()
-    rc = main(["check", str(d)])
-    cap = capsys.readouterr()
-    assert "Traceback" not in cap.out + cap.err
-    return rc, [ln for ln in cap.out.splitlines() if "FAIL" in ln]
 
 
 def _result(d: Path) -> dict:
