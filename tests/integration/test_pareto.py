@@ -26,12 +26,20 @@ def test_mark_front_dominance_and_failures():
 
 def _small(tmp_path, n_points=6, warm=True):
     text = (ROOT / "studies" / "pareto_aep_cost.yaml").read_text()
-    text = text.replace("n_points: 16", f"n_points: {n_points}").replace(
-        "warm_start: true", f"warm_start: {'true' if warm else 'false'}").replace(
-        # a fast actuator: with the shipped 0.5 /s the landscape has several local optima and
-        # cold and warm chains may end in different ones (the bench reports the shipped front)
-        "windage_rate_max_per_s: 0.5 ", "windage_rate_max_per_s: 1000.0 ")
-    # the chain's mechanics are tested here; the 3-D verification of a chosen design has its own
+    edits = [("n_points: 16", f"n_points: {n_points}"),
+             ("warm_start: true", f"warm_start: {'true' if warm else 'false'}"),
+             # a fast actuator: with the shipped 0.5 /s the landscape has several local optima
+             # and cold and warm chains may end in different ones (the bench reports the shipped
+             # front)
+             ("windage_rate_max_per_s: 0.5 ", "windage_rate_max_per_s: 1000.0 "),
+             # the chain's mechanics are tested here, with whole-m/s bins and two cold starts:
+             # with the shipped half-m/s bins and four starts the cold chain alone took 183 s
+             ("width_m_s: 0.5", "width_m_s: 1.0"), ("n_starts: 4 ", "n_starts: 2 ")]
+    for old, new in edits:
+        if old not in text:
+            raise AssertionError(f"the shipped Pareto study no longer has {old!r}")
+        text = text.replace(old, new)
+    # the 3-D verification of a chosen design has its own tests
     text += "\nverification: none\n"
     path = tmp_path / f"p{n_points}{warm}.yaml"
     path.write_text(text)
