@@ -97,8 +97,14 @@ def test_committed_result_is_reproduced_and_feasible(study_path):
     committed = json.loads(committed_path.read_text())
     assert committed["status"] in ("feasible", "reproduced")
     assert all(c["satisfied"] for c in committed["constraints"])
-    fresh = runner_for(study.kind)(study, base_dir=study_path.parent, quiet=True).bundle.result
-    fresh = json.loads(to_json_text(fresh))
+    bundle = runner_for(study.kind)(study, base_dir=study_path.parent, quiet=True).bundle
+    if "starts" in bundle.log:
+        # issue 18's target, on the shipped starts: no start of a shipped design study fails
+        # (the periodic study's third start did, before its design-free stage's trust box)
+        header, rows = bundle.log["starts"]
+        failed = [r for r in rows if r[header.index("objective")] is None]
+        assert not failed, f"{study.name}: failed starts {failed}"
+    fresh = json.loads(to_json_text(bundle.result))
     committed.pop("run", None)
     committed.pop("versions", None)
     # the 3-D verification block is recorded by `sailopt run` after the study's runner; the

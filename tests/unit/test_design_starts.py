@@ -161,3 +161,19 @@ def test_config_start_sampling():
         parse_study_dict(_study(start=near, n_starts=4))
     with pytest.raises(StudyInputError, match="applies to design studies"):
         parse_study_dict({"name": "p", "kind": "pareto", "start_sampling": "space_filling"})
+
+
+def test_trust_box_is_the_start_plus_minus_a_fraction_of_each_range_inside_the_bounds():
+    """The periodic design-free stage's trust box: each design value's bounds narrowed to
+    v ± f·(hi − lo), clipped to its own bounds; other bounds (the schedule's) untouched."""
+    from sailopt.problems.design.strategy import trust_box
+
+    bounds = BOUNDS | {"bin 3 m/s: amplitude_rad": (0.0, 0.2)}
+    design = {"outer_diameter_m": 7.5, "mast_length_m": 6.0, "damping_N_s_m": 1.0}
+    box = trust_box(bounds, design, 0.1)
+    assert box["outer_diameter_m"] == pytest.approx((6.9, 8.0), abs=1e-12)  # 7.5 + 0.6 > 8
+    assert box["mast_length_m"] == pytest.approx((5.2, 6.8), abs=1e-12)
+    assert box["damping_N_s_m"] == pytest.approx((1.0, 1.0 + 0.1 * (1e5 - 1.0)), rel=1e-12)
+    for name in set(bounds) - set(design):
+        assert box[name] == bounds[name]
+    assert trust_box(bounds, design, 1.0)["mast_length_m"] == BOUNDS["mast_length_m"]

@@ -340,11 +340,67 @@ def _dead_bins(nlp: DesignNLP, failed: DesignSolution) -> list[int]:
                    for name, value, _lo, hi, *_ in failed.rows)]
 
 
+FREE_STAGE_BOXES = (0.1, None, 0.4)
+"""The periodic design-free stage's tries (:func:`_free_design`), in order: a trust box of
+this fraction of each design value's bound range around the orbits' design, then the design
+wholly free from the box's optimum; ``None``: wholly free at once, from the orbits."""
+
+
+def trust_box(bounds: dict, design: dict[str, float], fraction: float) -> dict:
+    """``bounds`` with every design value's bounds narrowed to ``design`` ± ``fraction`` of its
+    range (within its own bounds); a value without bounds stays as it is."""
+    out = dict(bounds)
+    for name, v in design.items():
+        if name in bounds:
+            lo, hi = (float(b) for b in bounds[name])
+            out[name] = (max(lo, v - fraction * (hi - lo)), min(hi, v + fraction * (hi - lo)))
+    return out
+
+
+def _free_design(nlp: DesignNLP, site, limits, bounds, orbits: DesignSolution, lam_x,
+                 stages) -> DesignSolution:
+    """The periodic design-free stage from the converged orbits at the quasi-static design:
+    the tries of :data:`FREE_STAGE_BOXES` in order, each from the same orbits, the first that
+    converges kept (else the last failed solve).
+
+    Why a trust box first: the stage starts at a feasible point, so an "infeasible" end is
+    IPOPT's restoration phase failing, not the problem, and a box keeps the first steps near
+    the orbits. Measured on the shipped periodic study's three starts: wholly free at once took
+    104, 36 and 61 iterations (16.5, 5.6 and 10.1 s), the third ending
+    Infeasible_Problem_Detected; the ±10 % box and then the whole bounds took 31 + 13, 41 + 13
+    and 30 + 14 iterations (6.9, 8.1 and 6.8 s), all three at the same optimum within 3e-11.
+    The ±20 % box was infeasible on the second start: more than one try is kept."""
+    values = dict(zip(DESIGN_NAMES, nlp.layout.design_part(orbits.x), strict=True))
+    last = None
+    for fraction in FREE_STAGE_BOXES:
+        if fraction is None:
+            last = nlp.solve(site, limits, bounds, orbits.x, lam_x, orbits.lam_g, warm=True)
+            stages.append(("design free, warm from the orbits", last))
+            if last.ok:
+                return last
+            continue
+        boxed = nlp.solve(site, limits, trust_box(bounds, values, fraction), orbits.x, lam_x,
+                          orbits.lam_g, warm=True)
+        stages.append((f"design free within ±{fraction:.0%} of its range", boxed))
+        last = boxed
+        if not boxed.ok:
+            continue
+        # a box edge's multiplier means nothing once the box is gone
+        freed = boxed.lam_x.copy()
+        freed[:nlp.layout.n_design] = 0.0
+        last = nlp.solve(site, limits, bounds, boxed.x, freed, boxed.lam_g, warm=True)
+        stages.append(("design free, warm from the box's optimum", last))
+        if last.ok:
+            return last
+    return last
+
+
 def _solve_periodic(spec, site, limits, bounds, design0, stages) -> DesignSolution:
     """The periodic model's homotopy: the quasi-static optimum; its cycles as orbits with the
     design held, first bin by bin from several start orbits (:func:`~.orbits.best_orbits`),
-    then all bins together; then the design freed, warm-started (a cold start from the study's start is
-    the fallback when the quasi-static NLP fails)."""
+    then all bins together; then the design freed, warm-started, within a trust box first
+    (:func:`_free_design`); a cold start from the study's start is the fallback when the
+    quasi-static NLP fails."""
     nlp = design_nlp(spec)
     qs = solve_design(qs_spec(spec), site, limits, bounds, design0)
     stages.append(("quasi-static design (start of the homotopy)", qs))
@@ -371,8 +427,7 @@ def _solve_periodic(spec, site, limits, bounds, design0, stages) -> DesignSoluti
     # a held variable's bound multiplier is its reduced gradient: meaningless once it is free
     lam_x = orbits.lam_x.copy()
     lam_x[:nlp.layout.n_design] = 0.0
-    final = nlp.solve(site, limits, bounds, orbits.x, lam_x, orbits.lam_g, warm=True)
-    stages.append(("design free, warm from the orbits", final))
+    final = _free_design(nlp, site, limits, bounds, orbits, lam_x, stages)
     if final.ok:
         polished = nlp.solve(site, limits, bounds, final.x, final.lam_x, final.lam_g,
                              warm=True, polish=True)
