@@ -218,19 +218,24 @@ def _design_headline(result: dict) -> list[tuple[str, str, str]]:
                             _energy(k.get("aep_nominal_J")),
                             f"the design model's AEP above is the {k['aep_over_scenarios']} "
                             "one over the aerodynamic scenarios"))
-        worst = aero.get("worst_case_aep_J")
-        rows.append(("AEP, worst aerodynamic scenario",
-                     _energy(worst) if worst is not None else str(next(
-                         (e.get("status") for e in aero.get("scenarios", [])
-                          if e.get("name") == aero.get("worst_case_scenario")), "–")),
-                     f"{aero.get('worst_case_scenario', '?')}; hardware fixed, schedule "
-                     "re-optimised (table below)"))
+        rows.append(_worst_scenario_row(aero, "AEP, worst aerodynamic scenario"))
     rows += [("cost proxy", format_number(k.get("cost_proxy")), "cost units"),
              ("sails", format_value(_q(result, "design", "n_sails", "value")), ""),
              ("peak leg force", f"{format_number(k.get('peak_leg_force_N'), ',.4g')} N",
               "design force"),
              ("moving mass", f"{format_number(k.get('moving_mass_kg'), ',.4g')} kg", "")]
     return rows
+
+
+def _worst_scenario_row(aero: dict, label: str) -> tuple[str, str, str]:
+    """The worst aerodynamic scenario's AEP (or its status where it has none) of a scenario
+    record (result.json ``aerodynamics``)."""
+    worst = aero.get("worst_case_aep_J")
+    return (label, _energy(worst) if worst is not None else str(next(
+                (e.get("status") for e in aero.get("scenarios", [])
+                 if e.get("name") == aero.get("worst_case_scenario")), "–")),
+            f"{aero.get('worst_case_scenario', '?')}; hardware fixed, schedule re-optimised "
+            "(table below)")
 
 
 def _basin_rows(result: dict) -> list[tuple[str, str, str]]:
@@ -272,6 +277,9 @@ def _pareto_headline(result: dict) -> list[tuple[str, str, str]]:
     rows[1:1] = [("chosen design's AEP, design model",
                   f"{format_number(k.get('chosen_aep_kWh'), ',.4g')} kWh",
                   "largest AEP per cost among the Pareto points")]
+    aero = result.get("aerodynamics")
+    if isinstance(aero, dict):
+        rows.append(_worst_scenario_row(aero, "chosen design's AEP, worst aerodynamic scenario"))
     rows += [("chosen design's cost", format_number(k.get("chosen_cost")), "cost units"),
              ("points on the front", f"{k.get('n_points', '?')} budgets, {len(groups)} distinct "
               "designs", f"{k.get('n_dominated', 0)} dominated, {k.get('n_failed', 0)} failed")]

@@ -107,10 +107,15 @@ def _aep_bin_rows(result: dict, tables: dict) -> list[list[str]] | None:
 
 def aero_tables(result: dict) -> list[tuple]:
     """(title, header, rows, note) of a design's AEP under each named aerodynamic scenario and
-    its sensitivity to each constant of the fitted model (none for the ring_wing model)."""
+    its sensitivity to each constant of the fitted model (none for the ring_wing model); a
+    Pareto result's are its chosen design's."""
     aero = result.get("aerodynamics")
     if not isinstance(aero, dict):
         return []
+    whose = ""
+    if result.get("kind") == "pareto":
+        chosen = result.get("design", {}).get("chosen_point", {})
+        whose = f"Chosen design (point {chosen.get('value', '?')}): "
     out = []
     rows = []
     for e in aero.get("scenarios", []):
@@ -130,20 +135,24 @@ def aero_tables(result: dict) -> list[tuple]:
             f"({aero.get('worst_case_scenario', '?')}); design optimised for the "
             f"{aero.get('objective', '?')} AEP; static overload: the scenario's pose loads "
             "beyond the design's static leg-force envelope (no schedule changes them)")
-    out.append(("AEP per aerodynamic scenario (fitted model: "
+    out.append((f"{whose}AEP per aerodynamic scenario (fitted model: "
                 f"{aero.get('stall_model', '?')} stall model)",
                 ["scenario", "AEP kWh", "status", "static overload N", "k_L", "K_v", "C_D0",
                  "e", "what"], rows, note))
     sens = result.get("aero_sensitivities") or []
     if sens:
-        out.append(("Sensitivity of the objective to each aerodynamic constant",
+        title = "sensitivity of the objective to each aerodynamic constant"
+        periodic = result.get("study", {}).get("power_model") == "periodic"
+        source = ("the least-squares multipliers of its KKT conditions (the periodic optimum "
+                  "is not re-solved)" if periodic else "the NLP's multipliers")
+        out.append((f"{whose}{title}" if whose else title.capitalize(),
                     ["constant", "value", "d objective / d constant", "unit", "elasticity"],
                     [[r.get("constant", "?"), format_number(r.get("value"), ".6g"),
                       format_number(r.get("d_objective_d_constant"), ".4g"), r.get("unit", ""),
                       "–" if r.get("elasticity") is None
                       else format_number(r["elasticity"], ".3g")] for r in sens],
-                    "∂L/∂c at the optimum from the NLP's multipliers (envelope theorem: the "
-                    "optimum's change, the whole design re-optimised); elasticity (c/AEP) dAEP/dc"))
+                    f"∂L/∂c at the optimum from {source} (envelope theorem: the optimum's "
+                    "change, the whole design re-optimised); elasticity (c/AEP) dAEP/dc"))
     return out
 
 

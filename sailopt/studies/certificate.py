@@ -572,7 +572,10 @@ def _recompute_design(d: Path, result: dict, study):
                             1e-6, "relative objective change", again.ok and err <= 1e-6))
         checks += aero_sensitivity_checks(result, spec, inputs, again)
     else:
-        checks += aero_sensitivity_checks(result, spec, inputs, None)
+        # periodic: recomputed at the stored design from the least-squares multipliers of its
+        # KKT conditions, as run computed them (no re-solve); unconverged: none
+        checks += aero_sensitivity_checks(result, spec, inputs,
+                                          sol if sol.ok and spec.periodic else None)
     return fresh, checks
 
 

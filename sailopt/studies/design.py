@@ -203,7 +203,8 @@ def _scenario_overload(sspec: dn.DesignSpec, inputs: DesignInputs, values: dict)
     return excess
 
 
-def aero_scenarios_record(study: DesignStudy, spec: dn.DesignSpec, sol: dn.DesignSolution):
+def aero_scenarios_record(study: DesignStudy, spec: dn.DesignSpec, sol: dn.DesignSolution,
+                          limits: dict | None = None):
     """(record, table rows) of the design under every named aerodynamic scenario of the study
     (:mod:`sailopt.problems.design.scenarios`), or (None, []) for the ring_wing model (which
     has none). Per scenario: its constants; whether the design's hardware carries its static
@@ -211,11 +212,14 @@ def aero_scenarios_record(study: DesignStudy, spec: dn.DesignSpec, sol: dn.Desig
     ``hardware_overloaded`` with the excess in N); then the quasi-static schedule re-optimised
     with the hardware fixed, its IPOPT status, AEP and per-bin power. The expected AEP (the
     scenarios equally likely) and the worst case over them (null where a scenario has no
-    converged AEP: the design does not work there). A function of the design values alone."""
+    converged AEP: the design does not work there). A function of the design values alone.
+    ``limits``: the limits of the solves (default the study's; a Pareto point's with its ε)."""
     names = study.aerodynamics.scenario_names()
     if not names:
         return None, []
     inputs = problem_inputs(study)
+    if limits is not None:
+        inputs = inputs._replace(limits=limits)
     values = {n: sol.value(n) for n in dn.DESIGN_NAMES}
     entries, powers = [], []
     for name in names:
@@ -255,16 +259,48 @@ def aero_scenarios_record(study: DesignStudy, spec: dn.DesignSpec, sol: dn.Desig
     return record, rows
 
 
-def aero_sensitivity_record(spec: dn.DesignSpec, sol: dn.DesignSolution, site) -> list[dict]:
-    """d(objective)/dc for every constant c of the fitted model at the solution, from its
-    multipliers (:func:`~sailopt.problems.design.scenarios.aero_sensitivities`); empty for
-    the ring_wing model, an unconverged solve, a solution without multipliers (a rebuilt one:
-    the certificate recomputes them from its KKT re-solve) and the periodic model (its
-    parametric rebuild and re-solve take minutes: not computed)."""
-    if (spec.constants.aero_model != "fitted" or spec.periodic or not sol.ok
-            or not np.any(np.asarray(sol.lam_g))):
+def add_aero_scenarios_table(bundle: ResultBundle, record: dict, rows: list) -> None:
+    """``aep_per_scenario.csv``: per wind bin the power (W) under every scenario of ``record``
+    (:func:`aero_scenarios_record`'s table rows)."""
+    bundle.add_table("aep_per_scenario", ["wind_speed_m_s", *(
+        f"power_{e['name']}_W" for e in record["scenarios"])], rows)
+
+
+def aero_scenarios_line(record: dict, what: str = "AEP") -> str:
+    """One line of the run's text: ``what`` per aerodynamic scenario of ``record`` (kWh or the
+    scenario's status)."""
+    return (f"  {what} per aerodynamic scenario (hardware fixed, schedule re-optimised): "
+            + ", ".join(f"{e['name']} " + (f"{e['aep_kWh']:.4g} kWh" if e["aep_kWh"] is not None
+                                           else e["status"]) for e in record["scenarios"]))
+
+
+def aero_sensitivity_record(spec: dn.DesignSpec, sol: dn.DesignSolution,
+                            inputs: DesignInputs) -> list[dict]:
+    """d(objective)/dc for every constant c of the fitted model at the solution
+    (:func:`~sailopt.problems.design.scenarios.aero_sensitivities`, ∂L/∂c), from its row
+    multipliers: the quasi-static model's IPOPT multipliers ``sol.lam_g`` (empty for a solution
+    without multipliers: a rebuilt one, whose sensitivities the certificate recomputes from its
+    KKT re-solve); the periodic model's from the least-squares multipliers of the KKT conditions
+    at ``sol.x`` (:func:`.duals.least_squares_row_multipliers`, the ones the certificate's KKT
+    check computes): a function of the stored design alone, so ``sailopt check`` recomputes
+    exactly what ``run`` recorded without the periodic re-solve it cannot afford. Where the
+    multipliers are not unique the sensitivities still are: on the shipped periodic design the
+    active rows leave 16 directions free (the windage-rate rows at the nodes where an interval
+    ends and the next begins, one state by continuity), and a unit step along any of them moves
+    ∂L/∂c by at most 3e-6 J per unit of a constant (the sensitivities: 1e2 to 4e9).
+    ``inputs``: the NLP's site, limits and bounds (:func:`problem_inputs`; a Pareto point's
+    limits with its ε). Empty for the ring_wing model and an unconverged solve."""
+    if spec.constants.aero_model != "fitted" or not sol.ok:
         return []
-    return scenarios.aero_sensitivities(spec, site, sol.x, sol.lam_g)
+    if spec.periodic:
+        from .duals import least_squares_row_multipliers
+
+        lam_g = least_squares_row_multipliers(spec, inputs, sol.x)
+    elif not np.any(np.asarray(sol.lam_g)):
+        return []
+    else:
+        lam_g = sol.lam_g
+    return scenarios.aero_sensitivities(spec, inputs.site, sol.x, lam_g)
 
 
 def design_start(payload: dict) -> dict:
@@ -501,8 +537,8 @@ def design_outcome(study: DesignStudy, spec: dn.DesignSpec, shown: dn.DesignSolu
     aero_record, aero_rows = aero_scenarios_record(study, spec, shown)
     if aero_record is not None:
         result["aerodynamics"] = aero_record
-        result["aero_sensitivities"] = aero_sensitivity_record(
-            spec, shown, problem_inputs(study).site)
+        result["aero_sensitivities"] = aero_sensitivity_record(spec, shown,
+                                                               problem_inputs(study))
     if spec.periodic:
         result["orbits"] = orbit_list
         bundle = ResultBundle(result=result)
@@ -520,8 +556,7 @@ def design_outcome(study: DesignStudy, spec: dn.DesignSpec, shown: dn.DesignSolu
         _quasi_static_table(bundle, shown, spec)
     _common_tables(bundle, shown, sols, study, spec, pose_rows)
     if aero_record is not None:
-        bundle.add_table("aep_per_scenario", ["wind_speed_m_s", *(
-            f"power_{e['name']}_W" for e in aero_record["scenarios"])], aero_rows)
+        add_aero_scenarios_table(bundle, aero_record, aero_rows)
     text = "\n".join([
         f"design study '{study.name}': {status} ({spec.power_model} power model, IPOPT "
         f"{shown.return_status}, {sum(st['iterations'] for st in shown.stages)} iterations, "
@@ -529,10 +564,7 @@ def design_outcome(study: DesignStudy, spec: dn.DesignSpec, shown: dn.DesignSolu
         f"  AEP {out['aep_J'] / _KWH_J:.4g} kWh, cost proxy {out['cost']:.4g}, "
         f"peak leg force {shown.value('leg_force_design_N'):.4g} N, κ {kappa:.3g}",
         *([f"  starts: {basin_summary(shown.starts)['summary']}"] if shown.starts else []),
-        *([] if aero_record is None else [
-            "  AEP per aerodynamic scenario (hardware fixed, schedule re-optimised): " + ", ".join(
-                f"{e['name']} " + (f"{e['aep_kWh']:.4g} kWh" if e["aep_kWh"] is not None
-                                   else e["status"]) for e in aero_record["scenarios"])]),
+        *([] if aero_record is None else [aero_scenarios_line(aero_record)]),
         *[f"  FAILED: {f}" for f in failures],
         *[f"  !! FLAG: {f}" for f in flags],
         "  physics audit:", "    " + format_audit(audit_lines).replace("\n", "\n    ")])

@@ -30,7 +30,8 @@ SOLVER_RECORDS = ("sensitivities", "aero_sensitivities")
 """Top-level keys of a design result not compared with the rebuilt bundle: the sensitivities,
 certified instead as multipliers of the stored design (:func:`.duals.kkt_certificate`; within
 their non-uniqueness a change is not a tamper), and the aerodynamic constants' sensitivities,
-recomputed from the multipliers of the certificate's KKT re-solve and compared within
+recomputed from the multipliers of the certificate's KKT re-solve (periodic: the least-squares
+KKT multipliers of the stored design, as ``run`` computed them) and compared within
 :data:`AERO_SENSITIVITY_REL` (:func:`aero_sensitivity_checks`). The search's records (starts, stages,
 iterations, the other sail counts' ends) are in ``log/``, not in result.json."""
 SOLVER_TABLES: tuple[str, ...] = ()
@@ -195,18 +196,21 @@ multipliers are less accurate than primal figures (as the duals' certificate).""
 
 
 def aero_sensitivity_checks(result: dict, spec, inputs, again: dn.DesignSolution | None) -> list:
-    """The stored ``aero_sensitivities`` recomputed as ∂L/∂c at the KKT re-solve's optimum with
-    its multipliers (:func:`sailopt.studies.design.aero_sensitivity_record`), compared constant
-    by constant; a design with none (ring_wing model, periodic, unconverged) must store none.
-    Each entry must hold exactly the writer's fields, its numbers as numbers; d objective / d
-    constant within :data:`AERO_SENSITIVITY_REL`, the constant's value to 1e-9 and the
-    elasticity exactly (1e-5) d × value / objective of the stored d, so an elasticity cannot be
-    edited within the multipliers' tolerance."""
+    """The stored ``aero_sensitivities`` recomputed as ∂L/∂c by
+    :func:`sailopt.studies.design.aero_sensitivity_record` at ``again`` and compared constant
+    by constant: a quasi-static design's at the KKT re-solve's optimum with its multipliers, a
+    periodic design's at the rebuilt stored design (``again``: the rebuilt solution; its
+    multipliers, the least-squares ones of the KKT conditions there, are a function of the
+    stored x alone); ``again`` None: a design that must store none (ring_wing model,
+    unconverged). Each entry must hold exactly the writer's fields, its numbers as numbers; d
+    objective / d constant within :data:`AERO_SENSITIVITY_REL`, the constant's value to 1e-9
+    and the elasticity exactly (1e-5) d × value / objective of the stored d, so an elasticity
+    cannot be edited within the multipliers' tolerance."""
     from .design import aero_sensitivity_record
     from .recompute import Check
 
     stored = result.get("aero_sensitivities", [])
-    fresh = [] if again is None else aero_sensitivity_record(spec, again, inputs.site)
+    fresh = [] if again is None else aero_sensitivity_record(spec, again, inputs)
     if not isinstance(stored, list) or len(stored) != len(fresh):
         return [Check(f"aero_sensitivities: {len(fresh)} constants expected", 0.0, None, "-",
                       False)]
@@ -214,7 +218,8 @@ def aero_sensitivity_checks(result: dict, spec, inputs, again: dn.DesignSolution
         return []
     floor = AERO_SENSITIVITY_REL * max(abs(r["d_objective_d_constant"]) for r in fresh)
     # the objective the elasticities divide by, at the re-solve's optimum (the stored design's
-    # to 1e-6, the KKT check above): a stored elasticity is d * value / objective of its own d
+    # to 1e-6, the KKT check above; periodic: the stored design's): a stored elasticity is
+    # d * value / objective of its own d
     objective = float(again.outputs["aep_J"]) if spec.objective == "aep" else None
     worst, bad = 0.0, []
     for s, f in zip(stored, fresh, strict=True):
@@ -250,7 +255,9 @@ def aero_sensitivity_checks(result: dict, spec, inputs, again: dn.DesignSolution
                           f"{float(d_s) * float(v_s) / objective:.6g} (d objective / d "
                           "constant x value / objective)"))
     checks = [Check(b, 0.0, None, "-", False) for b in bad[:8]]
-    checks.append(Check(f"aerodynamic sensitivities recomputed from the KKT re-solve's "
-                        f"multipliers ({len(fresh)} constants)", worst, 1.0,
+    source = ("the least-squares KKT multipliers of the stored design" if spec.periodic
+              else "the KKT re-solve's multipliers")
+    checks.append(Check(f"aerodynamic sensitivities recomputed from {source} "
+                        f"({len(fresh)} constants)", worst, 1.0,
                         "error / tolerance", not bad))
     return checks

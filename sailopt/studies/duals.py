@@ -72,6 +72,14 @@ class KKTSystem:
         """max |λ_i|·slack_i / scale."""
         return float(np.abs(lam * self.slack).max(initial=0.0)) / self.scale
 
+    def row_multipliers(self, lam: np.ndarray) -> np.ndarray:
+        """The full λ_g (one per row of the NLP, scaled rows, CasADi's signs: IPOPT's
+        ``lam_g`` convention) of the multipliers ``lam`` of :meth:`solve`: the candidate rows'
+        entries in place, 0 off the candidate set (the bounds' entries dropped)."""
+        out = np.zeros(len(self.nlp.row_names))
+        out[self.rows] = np.asarray(lam, dtype=float)[:len(self.rows)]
+        return out
+
     def solve(self, lo=None, hi=None, extra=None, extra_rhs=None) -> np.ndarray:
         """Multipliers minimising (stationarity / tol)² + Σ (λ_i slack_i / tol)² + ‖E z − e‖²
         within the sign bounds (or the given ``lo``/``hi``), z = (λ, auxiliaries): ``extra``
@@ -122,6 +130,15 @@ def kkt_system(spec, inputs, x, limits: dict | None = None) -> KKTSystem:
         gap(t["x"][bnds], lbx[bnds], ubx[bnds], t["x_lower"][bnds], t["x_upper"][bnds])])
     return KKTSystem(nlp, A, grad, lo, hi, slack, rows, bnds, t["x_lower"][bnds],
                      max(1.0, float(np.abs(grad).max(initial=0.0))))
+
+
+def least_squares_row_multipliers(spec, inputs, x, limits: dict | None = None) -> np.ndarray:
+    """The full λ_g (scaled rows, CasADi's signs) of the stored physical point ``x``: the
+    sign-constrained least-squares multipliers of its KKT conditions (:meth:`KKTSystem.solve`,
+    the ones :func:`kkt_certificate` checks), a deterministic function of ``x``, the limits
+    and the bounds alone (no solve, no stored dual)."""
+    system = kkt_system(spec, inputs, x, limits)
+    return system.row_multipliers(system.solve())
 
 
 def _family(name: str, unit: str) -> str | None:

@@ -1,6 +1,9 @@
 """Study kind ``pareto``: ε-constraint front of the design NLP — the largest AEP for each value of
 a limit (the cost budget by default) — one warm-started chain per allowed number of sails, the
-best count kept per point, failed and dominated points marked, never dropped.
+best count kept per point, failed and dominated points marked, never dropped. The chosen design
+(the largest AEP per cost among the Pareto points) is reported under the named aerodynamic
+scenarios with its aerodynamic sensitivities, as a design study reports its design
+(:func:`chosen_aerodynamics`).
 
 Storage and resume: every solved point is stored atomically as it finishes (serial runs); a
 resumed chain continues after its last stored point, warm-starting from it. With ``--workers`` or
@@ -14,13 +17,22 @@ import sys
 from functools import partial
 from pathlib import Path
 
+import numpy as np
+
 from ..config.loader import parse_study_dict
 from ..config.studies import ParetoStudy
 from ..physics.station import Design
 from ..problems.audit import audit_power, audit_summary
 from ..problems.pareto import FrontPoint, epsilon_chain, mark_front
 from . import build
-from .design import model_constants, problem_inputs
+from .design import (
+    add_aero_scenarios_table,
+    aero_scenarios_line,
+    aero_scenarios_record,
+    aero_sensitivity_record,
+    model_constants,
+    problem_inputs,
+)
 from .design_full_model import rest_check
 from .outcome import StudyOutcome
 from .points import Execution, read_sealed, run_points, sealed_text
@@ -210,6 +222,8 @@ def pareto_outcome(study: ParetoStudy, chains: dict[int, list[FrontPoint]],
     status = ("feasible" if not failures else "not_converged" if n_failed else "infeasible")
     rest, flags = (None, []) if chosen is None else rest_check(Design.from_values(
         front[chosen].design, n_sails=front[chosen].n_sails, constants=model_constants(study)))
+    aero, aero_rows, aero_sens = (None, [], []) if chosen is None else chosen_aerodynamics(
+        study, front[chosen])
     result = {
         "study": study_json, "kind": study.kind, "status": status,
         "design": {"chosen_point": quantity(chosen, "-", "index of the chosen design on the front "
@@ -231,6 +245,8 @@ def pareto_outcome(study: ParetoStudy, chains: dict[int, list[FrontPoint]],
                    "note": "every solve's iterations and whether its warm start held are in "
                            "log/solves.csv (the search log, not certified)"},
         "versions": versions(), "full_model_at_rest": rest, "flags": flags}
+    if aero is not None:  # the chosen design's, as a design study records its own
+        result["aerodynamics"], result["aero_sensitivities"] = aero, aero_sens
     b_header = ["epsilon", "n_sails", "label", "status", "return_status", "aep_kWh", "cost",
                 "peak_leg_force_N", *sorted(front[0].design)]
     bundle = ResultBundle(result=result)
@@ -242,6 +258,8 @@ def pareto_outcome(study: ParetoStudy, chains: dict[int, list[FrontPoint]],
     bundle.add_log("solves", ["epsilon", "n_sails", "status", "iterations", "warm"],
                    [[p.epsilon, n, p.status, p.iterations, p.warm]
                     for n, pts in chains.items() for p in pts])
+    if aero is not None:
+        add_aero_scenarios_table(bundle, aero, aero_rows)
     text = "\n".join([
         f"pareto study '{study.name}': {len(front)} points ({n_pareto} Pareto, "
         f"{labels.count('dominated')} dominated, {n_failed} failed), {iterations} IPOPT "
@@ -250,9 +268,34 @@ def pareto_outcome(study: ParetoStudy, chains: dict[int, list[FrontPoint]],
           f"cost {p.cost:8.4g}, n_sails {p.n_sails} ({p.return_status})"
           for p, lab in zip(front, labels, strict=True)],
         f"  chosen: point {chosen}" if chosen is not None else "  no design chosen",
+        *([] if aero is None else [aero_scenarios_line(aero, "chosen design's AEP")]),
         *[f"  !! FLAG (chosen design): {f}" for f in flags]])
     return StudyOutcome(bundle, text, ok=not failures, failures=failures,
                         run_notes={"pareto_points_reused": reused})
+
+
+def chosen_aerodynamics(study: ParetoStudy, point: FrontPoint):
+    """(scenario record, its per-bin table rows, sensitivities) of the front's chosen design
+    ``point`` by the design study's own functions at the point's ε
+    (:func:`.design.aero_scenarios_record`: the AEP per named scenario with the hardware fixed
+    and the schedule re-optimised; :func:`.design.aero_sensitivity_record`: ∂L/∂c from the
+    point's stored row multipliers, IPOPT's, which ``check`` certifies as multipliers of its x);
+    (None, [], []) for the ring_wing model. A function of the stored point alone (x, its
+    multipliers, ε), so ``check`` recomputes it from the re-evaluated point. Only the chosen
+    point: five hardware-fixed re-solves of the quasi-static model (measured at the shipped
+    front's chosen point: 39 s in a fresh process with the scenario NLPs' builds, 8 s without)."""
+    from .design_rebuild import evaluated
+
+    inputs = problem_inputs(study)
+    (spec,) = [s for s in inputs.specs if s.n_sails == point.n_sails]
+    inputs = inputs._replace(limits=dict(inputs.limits) | {study.pareto.limit: point.epsilon})
+    sol = evaluated(spec, inputs, np.asarray(point.x, dtype=float), status=point.status,
+                    return_status=point.return_status).with_changes(
+        lam_x=np.asarray(point.lam_x, dtype=float), lam_g=np.asarray(point.lam_g, dtype=float))
+    record, rows = aero_scenarios_record(study, spec, sol, inputs.limits)
+    if record is None:
+        return None, [], []
+    return record, rows, aero_sensitivity_record(spec, sol, inputs)
 
 
 def result_density(study) -> float:

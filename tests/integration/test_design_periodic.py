@@ -203,6 +203,61 @@ def test_certificate_fails_on_a_leg_force_above_its_design_force(periodic_result
                for line in out.splitlines())
 
 
+def test_periodic_aero_sensitivities_are_the_envelope_theorem(periodic_result):
+    """The periodic design's sensitivities to the fitted model's constants (∂L/∂c from the
+    least-squares multipliers of its KKT conditions at the stored design, issue 19) obey the
+    envelope theorem: a central finite difference of the re-optimised periodic AEP (design and
+    orbits re-solved by IPOPT, warm from the optimum) in C_D0 and in k_L matches them within
+    1e-3 (measured: 2e-9 and 7e-7). IPOPT's own multipliers of a warm re-solve give the same
+    sensitivities (measured within 6e-8; 1e-5 asserted, plus 1e-6 of the largest for the stall
+    constants' near-zero ones, which IPOPT's multipliers of rows near their bounds move)."""
+    import dataclasses
+
+    from sailopt.config.loader import load_study
+    from sailopt.problems import design as dn
+    from sailopt.problems.design import scenarios as sc
+    from sailopt.studies.design_rebuild import rebuilt_solution
+
+    r = json.loads((periodic_result / "result.json").read_text())
+    study = load_study(periodic_result.parent / "study.yaml")
+    spec, inputs, sol, _ = rebuilt_solution(study, r)
+    stored = {e["constant"]: e["d_objective_d_constant"] for e in r["aero_sensitivities"]}
+    assert len(stored) == 7 and stored["zero_lift_drag_coefficient"] > 0  # a drag machine
+    largest = max(abs(v) for v in stored.values())
+    site, limits, bounds = inputs.site, inputs.limits, inputs.bounds
+    again = dn.design_nlp(spec).solve(site, limits, bounds, sol.x, warm=True)
+    assert again.ok and again.objective_value == pytest.approx(sol.objective_value, rel=1e-6)
+    for e in sc.aero_sensitivities(spec, site, again.x, again.lam_g):
+        assert stored[e["constant"]] == pytest.approx(e["d_objective_d_constant"], rel=1e-5,
+                                                      abs=1e-6 * largest), e["constant"]
+    k = spec.constants
+    for name in ("zero_lift_drag_coefficient", "lift_slope_factor"):
+        value = getattr(k.fitted_aero, name)
+        h = 1e-3 * abs(value)
+        aeps = []
+        for sign in (1.0, -1.0):
+            kc = dataclasses.replace(k, fitted_aero=dataclasses.replace(
+                k.fitted_aero, **{name: value + sign * h}))
+            nlp = dn.design_nlp(dataclasses.replace(spec, constants=kc))
+            end = nlp.solve(site, limits, bounds, again.x, again.lam_x, again.lam_g, warm=True)
+            assert end.ok, end.return_status
+            aeps.append(end.outputs["aep_J"])
+        assert stored[name] == pytest.approx((aeps[0] - aeps[1]) / (2 * h), rel=1e-3), name
+
+
+def test_certificate_fails_on_an_edited_periodic_aero_sensitivity(periodic_result, tmp_path,
+                                                                  capsys):
+    """check recomputes the periodic design's aerodynamic sensitivities at the stored design
+    (the least-squares KKT multipliers there, no re-solve): C_D0's edited by 1 % fails, named."""
+    def edit(r):
+        (e,) = [e for e in r["aero_sensitivities"]
+                if e["constant"] == "zero_lift_drag_coefficient"]
+        e["d_objective_d_constant"] *= 1.01
+    assert main(["check", str(_tampered(periodic_result, tmp_path, edit))]) == 1
+    assert any(line.startswith("  FAIL aero_sensitivities: zero_lift_drag_coefficient stored")
+               for line in capsys.readouterr().out.splitlines())
+
+
 def test_slsqp_time_limit_is_reported_not_hidden():
     """The benchmark's SLSQP stopped by its time limit says so and returns the point reached."""
     from sailopt.bench import design as db

@@ -81,14 +81,18 @@ from .rows import Rows
 from .spec import DesignSpec, Site
 
 
-def orbit_functions(k: ModelConstants, guard_amplitude_rad: float) -> dict[str, ca.Function]:
+def orbit_functions(k: ModelConstants, guard_amplitude_rad: float,
+                    constants=None) -> dict[str, ca.Function]:
     """The closed-loop tilt model (:func:`~sailopt.physics.tilt.closed_loop_tilt_rhs`) as
     :func:`collocation_residuals` wants it: the control u is the windage law's ceiling u_j (the
     same in every interval), and the "power" is the pair [η c_φ φ̇² (W), div f (1/s)], so the
     quadrature gives the cycle-mean power and the mean divergence ∂φ̈/∂φ̇ whose integral is
-    the log of the nontrivial Floquet multiplier (:func:`log_multiplier`)."""
+    the log of the nontrivial Floquet multiplier (:func:`log_multiplier`). ``constants``: the
+    SX column of symbols that ``k``'s fitted aerodynamic constants are (the parametric
+    sensitivities, :mod:`.scenarios`), the functions' "design" input d; None: d is empty."""
     x, u = ca.SX.sym("x", 2), ca.SX.sym("u", 1)
-    q, d, t = ca.SX.sym("q", len(TILT_PARAMETERS)), ca.SX.sym("d", 0), ca.SX.sym("t")
+    q, t = ca.SX.sym("q", len(TILT_PARAMETERS)), ca.SX.sym("t")
+    d = ca.SX.sym("d", 0) if constants is None else constants
     f = closed_loop_tilt_rhs(x, u[0], guard_amplitude_rad, q, k)
     divergence = ca.jacobian(f[1], x[1])
     return {"rhs": ca.Function("rhs", [x, u, q, d, t], [f]),
@@ -104,14 +108,18 @@ def log_multiplier(period_s, mean_divergence_per_s):
     return period_s * mean_divergence_per_s
 
 
-def windage_rate_function(k: ModelConstants, guard_amplitude_rad: float) -> ca.Function:
+def windage_rate_function(k: ModelConstants, guard_amplitude_rad: float,
+                          constants=None) -> ca.Function:
     """(x, u_j, q) ↦ du/dt (1/s): the rate of the windage law's command along the closed-loop
-    flow, ∇_x u(x) · f(x) (:func:`~sailopt.physics.tilt.closed_loop_windage`)."""
+    flow, ∇_x u(x) · f(x) (:func:`~sailopt.physics.tilt.closed_loop_windage`); with
+    ``constants`` (as :func:`orbit_functions`) (x, u_j, q, c) ↦ du/dt."""
     x, u = ca.SX.sym("x", 2), ca.SX.sym("u")
     q = ca.SX.sym("q", len(TILT_PARAMETERS))
     command = closed_loop_windage(x, u, guard_amplitude_rad, q, k)
     flow = closed_loop_tilt_rhs(x, u, guard_amplitude_rad, q, k)
-    return ca.Function("windage_rate", [x, u, q], [ca.mtimes(ca.jacobian(command, x), flow)])
+    extra = [] if constants is None else [constants]
+    return ca.Function("windage_rate", [x, u, q, *extra],
+                       [ca.mtimes(ca.jacobian(command, x), flow)])
 
 
 def node_times_s(period_s, n_intervals: int, degree: int, scheme: str = "radau"):
@@ -152,11 +160,12 @@ def bin_inputs(design: Design, terms: TiltTerms, wind_at_sail_m_s, site: Site,
 
 
 def periodic_bins(spec: DesignSpec, layout: VariableLayout, x, design: Design,
-                  terms: TiltTerms, wind_at_sail_m_s: list, site: Site, rows: Rows):
+                  terms: TiltTerms, wind_at_sail_m_s: list, site: Site, rows: Rows,
+                  constants=None):
     """Rows and outputs of every bin's periodic orbit (each bin's block of ``x``: the layout of
     :func:`~.layout.periodic_bin_variables`). Returns (power list, outputs dict of per-bin
-    lists)."""
-    model = OrbitModel(spec)
+    lists). ``constants``: as :class:`OrbitModel`'s."""
+    model = OrbitModel(spec, constants)
     powers, outs = [], {key: [] for key in ORBIT_OUTPUTS}
     for j, v in enumerate(spec.bin_speeds_m_s):
         inputs = bin_inputs(design, terms, wind_at_sail_m_s[j], site, spec.constants)
@@ -170,14 +179,17 @@ def periodic_bins(spec: DesignSpec, layout: VariableLayout, x, design: Design,
 class OrbitModel:
     """One bin's periodic orbit, its rows and outputs, from the bin's block and its
     :data:`BIN_INPUTS`: the same for every bin, so the NLP can build it once as a CasADi
-    Function (:meth:`function`) and map it over the bins."""
+    Function (:meth:`function`) and map it over the bins. ``constants``: the SX column of
+    symbols that ``spec``'s fitted aerodynamic constants are, an input of the orbit's functions
+    (:func:`orbit_functions`; the parametric sensitivities), or None (numeric constants)."""
 
-    def __init__(self, spec: DesignSpec):
+    def __init__(self, spec: DesignSpec, constants=None):
         self.spec = spec
         k = spec.constants
         self.guard = guard_amplitude_rad(spec.tilt_limit_rad, k)
-        self.fn = orbit_functions(k, self.guard)
-        self.law_rate = windage_rate_function(k, self.guard)
+        self.constants = constants
+        self.fn = orbit_functions(k, self.guard, constants)
+        self.law_rate = windage_rate_function(k, self.guard, constants)
         self.tau = np.asarray(ca.collocation_points(spec.degree, "radau"))
 
     def bin_rows(self, block, inputs, rows: Rows, tag: str):
@@ -191,9 +203,10 @@ class OrbitModel:
         T, s, u, Z = bin_parts(block, spec.n_intervals, spec.degree)
         neutral = -kk * g_norm * s / K_phi  # neutral_tilt_rad
         q = ca.vertcat(*[inputs[i] for i in range(10)], neutral, inputs[11])
+        aero = [] if self.constants is None else [self.constants]
         colloc, continuity, means = collocation_residuals(
-            self.fn, T, Z, ca.repmat(u, 1, spec.n_intervals), q, type(Z)(0, 1), self.tau,
-            TILT_STATE_SCALE)
+            self.fn, T, Z, ca.repmat(u, 1, spec.n_intervals), q,
+            aero[0] if aero else type(Z)(0, 1), self.tau, TILT_STATE_SCALE)
         mean_power, log_mu = means[0], log_multiplier(T, means[1])
         rows.add(f"{tag}: collocation", ca.vec(colloc), 0.0, 0.0, "-", 1.0)
         rows.add(f"{tag}: continuity and periodicity", ca.vec(continuity), 0.0, 0.0, "-", 1.0)
@@ -223,7 +236,7 @@ class OrbitModel:
                  widen * ca.vertcat(force, -force) - headroom, -ca.inf, 0.0, "N", 1e4,
                  per_node=2)
         # the law's command u(x) changes at du/dt = ∇u · f along the orbit: the actuator's rate
-        rate_u = ca.vertcat(*[self.law_rate(Z[:, i], u, q) for i in range(Z.shape[1])])
+        rate_u = ca.vertcat(*[self.law_rate(Z[:, i], u, q, *aero) for i in range(Z.shape[1])])
         rows.add(f"{tag}: windage command within the actuator's rate",
                  widen * ca.vertcat(rate_u, -rate_u) - rate_max, -ca.inf, 0.0, "1/s", 0.1,
                  per_node=2)

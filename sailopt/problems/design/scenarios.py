@@ -17,14 +17,19 @@ objective's derivative with respect to a constant c of the model is, by the enve
 d f*/dc = ∂L/∂c = ∂f/∂c + λ_gᵀ ∂g/∂c (the bounds do not depend on c; CasADi's sign convention,
 scaled NLP). :func:`aero_sensitivities` rebuilds the NLP's objective and rows with the
 constants of :data:`~sailopt.physics.aero.FITTED_AERO_CONSTANTS` as CasADi symbols (the very
-expressions of :func:`~.nlp.build_expressions`, same row order and scales) and evaluates
-∂f/∂c and ∂g/∂c at x* by automatic differentiation.
+expressions of :func:`~.nlp.build_expressions`, same row order and scales; the periodic
+model's orbit functions take the symbols as an input, :class:`~.periodic.OrbitModel`) and
+evaluates ∂f/∂c and ∂g/∂c at x* by automatic differentiation: SX, the whole NLP inlined
+(measured on the shipped periodic study, 1586 variables and 9385 rows: built in 1.8 s,
+evaluated in 5 ms). Which multipliers λ_g the caller passes is its choice (a quasi-static
+design: IPOPT's; a periodic one, whose optimum the certificate does not re-solve: the
+least-squares multipliers of the KKT conditions at x*, ``sailopt.studies.design``).
 """
 
 from __future__ import annotations
 
 from dataclasses import replace
-from functools import lru_cache
+from functools import lru_cache, partial
 
 import casadi as ca
 import numpy as np
@@ -35,6 +40,7 @@ from sailopt.physics.aero_scenarios import scenario
 
 from .layout import bin_name
 from .nlp import build_expressions, design_nlp
+from .periodic import periodic_bins
 from .quasi_static import ENERGY_ROW, STABILITY_ROW
 from .rows import WORK_ROW_J
 from .solution import DesignSolution
@@ -112,7 +118,8 @@ def scenario_solution(spec: DesignSpec, name: str, site, limits: dict, bounds: d
 @lru_cache(maxsize=8)
 def _parametric(spec: DesignSpec) -> ca.Function:
     """(x scaled, p, c) → (∂f/∂c, ∂g/∂c) of ``spec``'s NLP (scaled objective and rows) with
-    the fitted model's constants c (:data:`FITTED_AERO_CONSTANTS` order) as symbols."""
+    the fitted model's constants c (:data:`FITTED_AERO_CONSTANTS` order) as symbols (the
+    periodic model's orbit functions with c as their input)."""
     nlp = design_nlp(spec)
     c = ca.SX.sym("c", len(FITTED_AERO_CONSTANTS))
     fitted = FittedAeroConstants(**{n: c[i] for i, n in enumerate(FITTED_AERO_CONSTANTS)})
@@ -120,7 +127,8 @@ def _parametric(spec: DesignSpec) -> ca.Function:
     xs = ca.SX.sym("x_scaled", len(nlp.x_names))
     site, p = Site.symbols()
     x = xs * ca.DM(nlp.x_scale)
-    rows, outputs = build_expressions(sym_spec, x, site)
+    bins = partial(periodic_bins, constants=c) if spec.periodic else None
+    rows, outputs = build_expressions(sym_spec, x, site, bins)
     rows = rows.expanded()
     g = ca.vertcat(*rows.exprs) / ca.DM(nlp.row_scale)
     objective = {"aep": outputs["aep_J"], "cost": outputs["cost"],
