@@ -33,7 +33,7 @@ def slsqp(nlp: dn.DesignNLP, params, limits, bounds, x0_phys, time_limit_s: floa
     if gradients not in GRADIENTS:
         raise ValueError(f"gradients must be one of {GRADIENTS}, got {gradients!r}")
     exact = gradients == "exact"
-    params = dn.Site.of(params).vector()  # a Site or its vector
+    p_vec = nlp.params(params)  # the site (a Site or its vector), the spec's aero constants
     xs, p, f_expr, g_expr = (nlp.nlp[k] for k in ("x", "p", "f", "g"))
     fg_fn = ca.Function("fg", [xs, p], [f_expr, g_expr])
     # the derivatives of the very expressions IPOPT is given (scaled as the NLP is)
@@ -57,11 +57,11 @@ def slsqp(nlp: dn.DesignNLP, params, limits, bounds, x0_phys, time_limit_s: floa
             if len(cache) > 4 * len(lbx):
                 cache.clear()
             if exact:
-                f_val, g_val, df, jg = grad_fn(z, params)
+                f_val, g_val, df, jg = grad_fn(z, p_vec)
                 cache[key] = (float(f_val), bk.to_numpy(g_val).ravel(),
                               bk.to_numpy(df).ravel(), np.array(ca.densify(jg)))
             else:
-                f_val, g_val = fg_fn(z, params)
+                f_val, g_val = fg_fn(z, p_vec)
                 cache[key] = (float(f_val), bk.to_numpy(g_val).ravel())
         return cache[key]
 
@@ -95,7 +95,7 @@ def slsqp(nlp: dn.DesignNLP, params, limits, bounds, x0_phys, time_limit_s: floa
         message = f"stopped at the time limit {time_limit_s:.3g} s"
     wall = time.perf_counter() - start
     x = z * nlp.x_scale
-    g_end = bk.to_numpy(fg_fn(z, params)[1]).ravel()
+    g_end = bk.to_numpy(fg_fn(z, p_vec)[1]).ravel()
     viol = float(np.max(np.concatenate([[0.0], (g_end - ubg)[fin_hi], (lbg - g_end)[fin_lo]])))
     return {"gradients": gradients, "success": success, "message": message,
             "iterations": iterations,

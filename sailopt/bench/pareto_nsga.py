@@ -75,7 +75,7 @@ class RowsEvaluator:
         aep = outs[1 + names.index("aep_J")]
         swept = outs[1 + names.index(LIMIT_OUTPUTS[limit_name])]
         self.fn = ca.Function("nsga_rows", [xs, p], [nlp.nlp["g"], aep, swept])
-        self.params = np.asarray(dn.Site.of(site).vector()).ravel()
+        self.params = np.asarray(nlp.params(site)).ravel()
         lo, hi = nlp.row_bounds(dict(limits) | {limit_name: float(swept_max)})
         fin_hi, fin_lo = np.isfinite(hi), np.isfinite(lo)
         self.eq = fin_hi & fin_lo & (hi == lo)

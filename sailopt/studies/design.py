@@ -183,15 +183,15 @@ design's hardware against the aerodynamic loads of the operating wind, which no 
 change."""
 
 
-def _scenario_overload(sspec: dn.DesignSpec, inputs: DesignInputs, values: dict) -> float:
+def _scenario_overload(nlp: dn.DesignNLP, aero, inputs: DesignInputs, values: dict) -> float:
     """The largest excess (row units, N) of a scenario's static pose loads over the design's
     hardware (its static leg-force envelope and leg-length window at the sampled poses): the
     rows of :data:`STATIC_LOAD_ROWS` evaluated at the design values under the scenario's
-    constants, beyond their bounds by more than IPOPT's tolerance (1e-6 of each row's scale);
-    0 when the hardware carries them."""
-    nlp = dn.design_nlp(sspec)
+    constants ``aero`` in the scenarios' NLP ``nlp``
+    (:func:`~sailopt.problems.design.scenarios.scenario_nlp`), beyond their bounds by more than
+    IPOPT's tolerance (1e-6 of each row's scale); 0 when the hardware carries them."""
     x = nlp.layout.with_values(np.zeros(len(nlp.layout)), values)
-    g, _ = nlp.evaluate(x, inputs.site)
+    g, _ = nlp.evaluate(x, inputs.site, aero)
     lo, hi = nlp.row_bounds(inputs.limits)
     excess = 0.0
     for name, v, a, b, sc in zip(nlp.row_names, g, lo * nlp.row_scale, hi * nlp.row_scale,
@@ -223,11 +223,11 @@ def aero_scenarios_record(study: DesignStudy, spec: dn.DesignSpec, sol: dn.Desig
     values = {n: sol.value(n) for n in dn.DESIGN_NAMES}
     entries, powers = [], []
     for name in names:
-        sspec = scenarios.scenario_spec(spec, name)
+        nlp, aero = scenarios.scenario_nlp(spec, name)
         sc = aero_scenarios.scenario(name)
         entry = {"name": name, "description": sc.description,
                  "constants": dict(sc.constants), "static_overload_N": 0.0}
-        overload = _scenario_overload(sspec, inputs, values)
+        overload = _scenario_overload(nlp, aero, inputs, values)
         if overload > 0.0:
             entry |= {"status": "hardware_overloaded", "static_overload_N": overload,
                       "aep_J": None, "aep_kWh": None}

@@ -42,12 +42,15 @@ OTHER_CPU = {"GLIBC_TUNABLES": "glibc.cpu.hwcaps=-AVX2,-FMA,-AVX",
              "OPENBLAS_NUM_THREADS": "2", "OMP_NUM_THREADS": "2"}
 
 
-def _periodic_small_kept(tmp_path, env_extra: dict, tag: str) -> dict:
+def _periodic_small_kept(tmp_path, env_extra: dict, tag: str, start_factor: float = 1.0
+                         ) -> dict:
     import yaml
 
+    from sailopt.config.design import DesignStart
     from tests.integration.test_design_periodic import SMALL_STUDY
 
-    study = dict(SMALL_STUDY, name=f"periodic_small_{tag}", n_starts=2)
+    start = {k: float(v) * start_factor for k, v in DesignStart().model_dump().items()}
+    study = dict(SMALL_STUDY, name=f"periodic_small_{tag}", n_starts=2, start=start)
     path = tmp_path / f"{tag}.yaml"
     path.write_text(yaml.safe_dump(study))
     out = tmp_path / f"out_{tag}"
@@ -59,14 +62,14 @@ def _periodic_small_kept(tmp_path, env_extra: dict, tag: str) -> dict:
 
 
 def test_periodic_design_is_the_same_on_another_cpu(tmp_path):
-    """Rounding-level changes (other libm kernels, other thread counts) leave the kept
-    periodic design the same: objective to 1e-9 and every design value to 1e-6 relative. Before
-    the orbit stage was solved bin by bin, the shipped study's kept design moved from 80.14 to
-    74.49 kWh between two CPUs."""
+    """Rounding-level changes (other libm kernels, other thread counts, and every start value
+    moved by 1e-13 relative, all at once) leave the kept periodic design the same: objective to
+    1e-9 and every design value to 1e-6 relative. Before the orbit stage was solved bin by bin,
+    the shipped study's kept design moved from 80.14 to 74.49 kWh between two CPUs."""
     import math
 
     here = _periodic_small_kept(tmp_path, {}, "here")
-    other = _periodic_small_kept(tmp_path, OTHER_CPU, "other")
+    other = _periodic_small_kept(tmp_path, OTHER_CPU, "other", start_factor=1.0 + 1e-13)
     a, b = here["kpis"]["aep_J"], other["kpis"]["aep_J"]
     assert math.isclose(a, b, rel_tol=1e-9), (a, b)
     for name, q in here["design"].items():

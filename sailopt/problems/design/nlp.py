@@ -3,7 +3,10 @@
 Structure (:class:`~.spec.DesignSpec`: n_sails, wind bins, distribution kind, tilt limit β, wind
 directions sampled, objective, model constants) fixes the CasADi graph; the site
 (:class:`~.spec.Site`: ρ, the distribution's parameters, the survival wind and load factor, the
-actuator's rate) enters as the parameter vector p; limits and variable bounds enter as
+actuator's rate) enters as the parameter vector p, followed, for a quasi-static single-scenario
+NLP on the fitted aerodynamics, by the fitted model's constants
+(:data:`~sailopt.physics.aero.FITTED_AERO_CONSTANTS`: an aerodynamic scenario re-solves the
+design's own NLP, :attr:`DesignNLP.aero_names`); limits and variable bounds enter as
 lbx/ubx/lbg/ubg. So a sweep re-solves the same solver object, warm-started from x0, lam_x0,
 lam_g0 with IPOPT's ``warm_start_init_point``.
 
@@ -22,6 +25,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import replace
 from functools import lru_cache
 
 import casadi as ca
@@ -31,6 +35,7 @@ from sailopt import backend as bk
 from sailopt.physics import platform as pf
 from sailopt.physics import platform_symmetry as symmetry
 from sailopt.physics import wind
+from sailopt.physics.aero import FITTED_AERO_CONSTANTS, FittedAeroConstants
 from sailopt.physics.body import GRAVITY_M_S2
 from sailopt.physics.station import Design
 from sailopt.physics.tilt import wind_at_height_m_s
@@ -61,6 +66,13 @@ ACTIVE_TOL = 1e-3
 """Rows and bounds within this (scaled, relative above 1) of a bound may carry a multiplier: a
 solve's sensitivities and the certificate's KKT re-check (``sailopt.studies.duals``) use the
 same set."""
+
+
+def takes_aero_parameters(spec: DesignSpec) -> bool:
+    """Whether ``spec``'s NLP takes the fitted model's constants as parameters: a quasi-static,
+    single-scenario NLP on the fitted aerodynamics (the periodic model's bin Functions and a
+    robust NLP's scenario copies have them built in)."""
+    return spec.constants.aero_model == "fitted" and not spec.periodic and not spec.robust
 
 
 def _near(v, b, tol: float = ACTIVE_TOL):
@@ -240,6 +252,9 @@ class DesignNLP:
     row_scale : numpy.ndarray
         What each row is divided by in the NLP (in the row's unit): IPOPT's tolerance on the
         scaled row is this many units.
+    aero_names : tuple of str
+        The fitted model's constants that follow the site in p (:func:`takes_aero_parameters`;
+        empty otherwise): :meth:`solve` and :meth:`evaluate` take their values as ``aero``.
     """
 
     def __init__(self, spec: DesignSpec, ipopt_options: dict | None = None):
@@ -251,7 +266,15 @@ class DesignNLP:
         xs = ca.SX.sym("x_scaled", len(self.x_names))
         site, p = Site.symbols()
         x = xs * ca.DM(self.x_scale)
-        rows, outputs = build_expressions(spec, x, site)
+        built = spec
+        self.aero_names: tuple[str, ...] = ()
+        if takes_aero_parameters(spec):
+            c = ca.SX.sym("aero", len(FITTED_AERO_CONSTANTS))
+            fitted = FittedAeroConstants(**{n: c[i] for i, n in enumerate(FITTED_AERO_CONSTANTS)})
+            built = replace(spec, constants=replace(spec.constants, fitted_aero=fitted))
+            p = ca.vertcat(p, c)
+            self.aero_names = FITTED_AERO_CONSTANTS
+        rows, outputs = build_expressions(built, x, site)
         rows = rows.expanded()
         self.row_names, self.row_units = rows.names, rows.units
         self.row_lower, self.row_upper = rows.lower, rows.upper
@@ -327,6 +350,19 @@ class DesignNLP:
                 self.layout.bin_slice)
         return self._solvers["derivatives"]
 
+    def params(self, site, aero: FittedAeroConstants | None = None) -> np.ndarray:
+        """The parameter vector p: the site's (a :class:`~.spec.Site` or its vector), then the
+        fitted model's constants (:attr:`aero_names`) of ``aero``, the spec's own when None.
+        ValueError for ``aero`` given to an NLP whose constants are built in."""
+        p = Site.of(site).vector()
+        if not self.aero_names:
+            if aero is not None:
+                raise ValueError("this design NLP has its aerodynamic constants built in (a "
+                                 "periodic, robust or ring_wing NLP): aero must be None")
+            return p
+        values = (self.spec.constants.fitted_aero if aero is None else aero).values()
+        return np.concatenate([p, [float(values[n]) for n in self.aero_names]])
+
     def row_bounds(self, limits: dict) -> tuple[np.ndarray, np.ndarray]:
         """(lower, upper) of every row, scaled (divided by :attr:`row_scale`), limit names
         looked up in ``limits``."""
@@ -356,21 +392,27 @@ class DesignNLP:
             hi.append(b)
         return np.array(lo), np.array(hi)
 
-    def evaluate(self, x_phys, site) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-        """(constraint rows, outputs) at physical x (numeric) and the site (a :class:`Site`
-        or its vector)."""
-        res = self.model(np.asarray(x_phys) / self.x_scale, Site.of(site).vector())
+    def evaluate(self, x_phys, site, aero: FittedAeroConstants | None = None
+                 ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """(constraint rows, outputs) at physical x (numeric), the site (a :class:`Site`
+        or its vector) and the aerodynamic constants ``aero`` (:meth:`params`)."""
+        return self._evaluate_p(x_phys, self.params(site, aero))
+
+    def _evaluate_p(self, x_phys, params) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        res = self.model(np.asarray(x_phys) / self.x_scale, params)
         outs = {}
         for n, v in zip(self.output_names, res[1:], strict=True):
             outs[n] = bk.to_float(v) if v.numel() == 1 else bk.to_numpy(v)
         return bk.to_numpy(res[0]), outs
 
     def solve(self, site, limits: dict, bounds: dict, x0_phys, lam_x0=None, lam_g0=None,
-              warm: bool = False, polish: bool = False) -> DesignSolution:
+              warm: bool = False, polish: bool = False,
+              aero: FittedAeroConstants | None = None) -> DesignSolution:
         """One IPOPT solve from x0 (physical); status "optimal" only on Solve_Succeeded or
         Solved_To_Acceptable_Level. ``site`` a :class:`Site` (or its vector). ``polish``: to
-        :data:`POLISH_TOL` (a converged end's nearly flat directions pinned)."""
-        params = Site.of(site).vector()
+        :data:`POLISH_TOL` (a converged end's nearly flat directions pinned). ``aero``: the
+        fitted model's constants (:meth:`params`; the spec's own when None)."""
+        params = self.params(site, aero)
         lbx, ubx = self.x_bounds(bounds)
         lbg, ubg = self.row_bounds(limits)
         x0 = np.clip(np.asarray(x0_phys, dtype=float), lbx, ubx) / self.x_scale
@@ -394,7 +436,7 @@ class DesignNLP:
     def _solution(self, status, rs, iters, wall, xs, lam_x, lam_g, params, limits, lbx, ubx,
                   history):
         x = xs * self.x_scale
-        g, outs = self.evaluate(x, params)
+        g, outs = self._evaluate_p(x, params)
         lo = np.array(self.row_bounds(limits)[0]) * self.row_scale
         hi = np.array(self.row_bounds(limits)[1]) * self.row_scale
         rows = [(n, float(v), float(a), float(b), un) for n, v, a, b, un in
@@ -441,7 +483,7 @@ class DesignNLP:
         ``active_tol`` (scaled, relative above 1) of the bound (both for an equality or a fixed
         variable)."""
         xs = np.asarray(x_phys, dtype=float) / self.x_scale
-        params = Site.of(site).vector()
+        params = self.params(site)
         terms, jacobian = self._kkt_function()
         grad, g = terms(xs, params)
         grad, g = bk.to_numpy(grad).ravel(), bk.to_numpy(g).ravel()

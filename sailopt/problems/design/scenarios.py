@@ -4,7 +4,9 @@ the schedule re-optimised, and the parametric sensitivity of the objective to ev
 the fitted aerodynamic model.
 
 **AEP per scenario.** The scenario's constants replace the fitted model's attached-flow constants
-(:func:`scenario_spec`); the design values (sail, mast, platform, springs, PTO, leg ratings,
+as the values of the NLP's aerodynamic parameters (:func:`scenario_nlp`: one NLP, the design's
+own where it is quasi-static, re-solved for every scenario; a build per scenario had taken
+about 4 s of each scenario's 5–10 s); the design values (sail, mast, platform, springs, PTO, leg ratings,
 cylinders) are fixed at the design's (their bounds set to their values) and IPOPT re-optimises
 every bin's amplitude, windage and preload of the quasi-static model for the largest AEP,
 starting from the design's own schedule (:func:`scenario_solution`). A deterministic function
@@ -39,7 +41,7 @@ from sailopt.physics.aero import FITTED_AERO_CONSTANTS, FITTED_AERO_UNITS, Fitte
 from sailopt.physics.aero_scenarios import scenario
 
 from .layout import bin_name
-from .nlp import build_expressions, design_nlp
+from .nlp import DesignNLP, build_expressions, design_nlp
 from .periodic import periodic_bins
 from .quasi_static import ENERGY_ROW, STABILITY_ROW
 from .rows import WORK_ROW_J
@@ -52,16 +54,18 @@ def _plain(spec: DesignSpec) -> DesignSpec:
     return replace(spec, aero_scenarios=(), aero_objective="nominal")
 
 
-def scenario_spec(spec: DesignSpec, name: str) -> DesignSpec:
-    """The quasi-static, AEP-maximising, single-scenario spec of ``spec`` with the fitted
-    model's attached-flow constants of scenario ``name`` (ValueError for a model that is not
+def scenario_nlp(spec: DesignSpec, name: str) -> tuple[DesignNLP, FittedAeroConstants]:
+    """(NLP, constants) that evaluate ``spec``'s designs under scenario ``name``: the
+    quasi-static, AEP-maximising, single-scenario NLP of ``spec``, whose p carries the fitted
+    model's constants (:func:`~.nlp.takes_aero_parameters`), built once for every scenario,
+    and the scenario's constants as its ``aero`` argument (ValueError for a model that is not
     the fitted one)."""
     k = spec.constants
     if k.aero_model != "fitted":
         raise ValueError(f"aerodynamic scenarios are sets of the fitted model's constants; the "
                          f"spec's model is {k.aero_model!r}")
-    k = replace(k, fitted_aero=scenario(name).applied(k.fitted_aero))
-    return replace(_plain(qs_spec(spec)), constants=k, objective="aep")
+    base = replace(_plain(qs_spec(spec)), objective="aep")
+    return design_nlp(base), scenario(name).applied(k.fitted_aero)
 
 
 def scenario_solution(spec: DesignSpec, name: str, site, limits: dict, bounds: dict,
@@ -72,8 +76,7 @@ def scenario_solution(spec: DesignSpec, name: str, site, limits: dict, bounds: d
     quasi-static start heuristic's schedule at its hardware)."""
     from .strategy import initial_guess
 
-    sspec = scenario_spec(spec, name)
-    nlp = design_nlp(sspec)
+    nlp, aero = scenario_nlp(spec, name)
     x = np.asarray(x_design, dtype=float)
     values = {n: float(x[i]) for i, n in enumerate(DESIGN_NAMES)}
     if spec.robust and not spec.periodic and name in spec.aero_scenarios:
@@ -84,12 +87,12 @@ def scenario_solution(spec: DesignSpec, name: str, site, limits: dict, bounds: d
             x0[nlp.layout.bin_slice(j)] = x[own.bin_slice(j, copy)]
     elif spec.periodic or len(x) != len(nlp.layout):
         x0 = initial_guess(nlp, values, site, bounds | {n: (v, v) for n, v in values.items()},
-                           limits)
+                           limits, aero=aero)
     else:
         x0 = x
     fixed = bounds | {n: (v, v) for n, v in values.items()}
     x0 = nlp.layout.with_values(x0, values)
-    sol = nlp.solve(site, limits, fixed, x0)
+    sol = nlp.solve(site, limits, fixed, x0, aero=aero)
     if sol.ok:
         return sol
     # a bin this scenario's wind cannot swing, or not stably, has only the isolated rest β = 0,
@@ -100,16 +103,17 @@ def scenario_solution(spec: DesignSpec, name: str, site, limits: dict, bounds: d
     tol = WORK_ROW_J * 1e-6
     amplitudes = nlp.layout.bin_values(x0, "amplitude_rad")
     rest = {j for j, b in enumerate(amplitudes) if b == 0.0}
-    for attempt in range(sspec.n_bins):  # until it converges or no further bin is violated
+    for attempt in range(nlp.spec.n_bins):  # until it converges or no further bin is violated
         bad = {name.split(":")[0] for name, value, _lo, hi, *_ in sol.rows
                if value > float(hi) + tol and name.endswith((ENERGY_ROW, STABILITY_ROW))}
-        more = {j for j, v in enumerate(sspec.bin_speeds_m_s) if f"bin {v:g} m/s" in bad}
+        more = {j for j, v in enumerate(nlp.spec.bin_speeds_m_s) if f"bin {v:g} m/s" in bad}
         if attempt > 0 and not more - rest:
             break
         rest |= more
         held = fixed | {bin_name(j, "amplitude_rad"): (0.0, 0.0) for j in rest}
         sol = nlp.solve(site, limits, held, nlp.layout.with_bin_values(
-            x0, "amplitude_rad", [0.0 if j in rest else b for j, b in enumerate(amplitudes)]))
+            x0, "amplitude_rad", [0.0 if j in rest else b for j, b in enumerate(amplitudes)]),
+            aero=aero)
         if sol.ok:
             break
     return sol

@@ -36,12 +36,13 @@ __all__ = ["SAME_OPTIMUM_REL", "best_over_sail_counts", "initial_guess",
            "solve_start", "start_designs"]
 
 
-def _soften_to_actuator(nlp: DesignNLP, x: np.ndarray, site: Site, bounds) -> np.ndarray:
+def _soften_to_actuator(nlp: DesignNLP, x: np.ndarray, site: Site, bounds,
+                        aero=None) -> np.ndarray:
     """The start with its spring stiffness lowered until its period lets the windage actuator
     swing the full range in half a cycle (×1.25): a start too stiff for the actuator can only
     vent, has no power, and IPOPT then stops at the no-swing stationary point (T ∝ k^−1/2)."""
     i = nlp.layout.index("stiffness_N_m")
-    _, outs = nlp.evaluate(x, site)
+    _, outs = nlp.evaluate(x, site, aero)
     need = 1.25 * math.pi * (bounds["windage"][1] - nlp.spec.constants.vented_windage) \
         / float(site.windage_rate_max_per_s)
     x = np.array(x, dtype=float)
@@ -51,7 +52,7 @@ def _soften_to_actuator(nlp: DesignNLP, x: np.ndarray, site: Site, bounds) -> np
 
 
 def _stiffen_to_stability(nlp: DesignNLP, x: np.ndarray, site: Site, bounds,
-                          limits) -> np.ndarray:
+                          limits, aero=None) -> np.ndarray:
     """The start with its spring stiffness raised (bisection in log k, within its bounds) until
     the tilt mode's eigenvalue at rest is twice the limit's: an unstable start has an imaginary
     tilt frequency, where neither power model is defined."""
@@ -62,7 +63,7 @@ def _stiffen_to_stability(nlp: DesignNLP, x: np.ndarray, site: Site, bounds,
 
     def eigenvalue(stiffness):
         x[i] = stiffness
-        return float(nlp.evaluate(x, site)[1]["rest_tilt_eigenvalue_rad2_s2"])
+        return float(nlp.evaluate(x, site, aero)[1]["rest_tilt_eigenvalue_rad2_s2"])
 
     lo, hi = x[i], float(bounds["stiffness_N_m"][1])
     if eigenvalue(lo) >= target or eigenvalue(hi) < target:
@@ -75,7 +76,8 @@ def _stiffen_to_stability(nlp: DesignNLP, x: np.ndarray, site: Site, bounds,
     return x
 
 
-def initial_guess(nlp: DesignNLP, design0: dict, site, bounds, limits=None) -> np.ndarray:
+def initial_guess(nlp: DesignNLP, design0: dict, site, bounds, limits=None,
+                  aero=None) -> np.ndarray:
     """Physical x0: the given design values (the stiffness softened to the actuator, then
     stiffened until the rest pose is stable, :func:`_stiffen_to_stability`), F_qs, G, F_des from
     the model at the start, and per bin either (quasi-static) β_j at half the admissible
@@ -83,16 +85,17 @@ def initial_guess(nlp: DesignNLP, design0: dict, site, bounds, limits=None) -> n
     :func:`~.periodic.initial_bin_block`. ``design0``: start values by design name (config);
     a space-filling start (:func:`~.starts.space_filling_designs`) also gives each bin's
     amplitude as a fraction of the admissible one and its windage, which the quasi-static
-    start then takes instead of ½ and 1."""
+    start then takes instead of ½ and 1. ``aero``: the fitted model's constants the model is
+    evaluated with (:meth:`~.nlp.DesignNLP.params`; the spec's own when None)."""
     spec, layout = nlp.spec, nlp.layout
     site = Site.of(site)
     x = np.zeros(len(layout))
     x = layout.with_values(x, {
         name: float(design0[name]) if name in design0 else float(np.mean(bounds.get(
             name, (0.0, 0.0)))) for name in DESIGN_NAMES})
-    x = _soften_to_actuator(nlp, x, site, bounds)
-    x = _stiffen_to_stability(nlp, x, site, bounds, limits)
-    home = nlp.evaluate(x, site)[1]["home_leg_lengths_m"]
+    x = _soften_to_actuator(nlp, x, site, bounds, aero)
+    x = _stiffen_to_stability(nlp, x, site, bounds, limits, aero)
+    home = nlp.evaluate(x, site, aero)[1]["home_leg_lengths_m"]
     x = layout.with_values(x, {name: value for name, value in (
         ("leg_length_closed_m", 0.9 * min(home)), ("leg_length_open_m", 1.1 * max(home)))
         if name not in design0})
@@ -105,11 +108,11 @@ def initial_guess(nlp: DesignNLP, design0: dict, site, bounds, limits=None) -> n
         x = layout.with_bin_values(x, "amplitude_rad", [
             f * min(beta_m, spec.tilt_limit_rad) for f in fractions or [0.5] * spec.n_bins])
         x = layout.with_bin_values(x, "windage", windage or [1.0] * spec.n_bins)
-        _, outs = nlp.evaluate(x, site)
+        _, outs = nlp.evaluate(x, site, aero)
         # a robust NLP's scenario copies of the bins start from the nominal schedule
         return layout.with_copies_of_bins(
             layout.with_bin_values(x, "preload_m", outs["preload_target_m"]))
-    _, outs = nlp.evaluate(x, site)
+    _, outs = nlp.evaluate(x, site, aero)
     terms = tilt_terms_of(outs, beta_m)
     for j in range(spec.n_bins):
         x = layout.with_bin_block(x, j, dp.initial_bin_block(
