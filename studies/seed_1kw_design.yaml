@@ -14,7 +14,10 @@ site:
   iec_class: IV                     # V_ref 30 m/s, V_e50 = 42 m/s (IEC 61400-2)
 objective: aep
 n_sails: [1, 2]
-n_starts: 4                         # the NLP is non-convex: four start designs per sail count, best kept
+n_starts: 6                         # the NLP is non-convex: six start designs per sail count, best kept
+start_sampling: space_filling       # the study's start and 5 Sobol draws of the bounds box and schedule: of 32 such starts
+                                    # (sailopt bench design_global_starts) 11 (1 sail) and 20 (2 sails) reach the best basin;
+                                    # 4 perturbed starts kept a 1-sail end 2.3 % below it
 n_wind_directions: 12
 aerodynamics: {model: fitted, stall_model: data}   # fitted to the disc- and ring-wing data (issue 19); its scenarios and sensitivities are reported (README)
 bins: {first_m_s: 1.0, last_m_s: 12.0, width_m_s: 0.5}   # 12 m/s: ASSUMPTION, fold above

@@ -113,7 +113,8 @@ def _bench_global_starts(quick: bool) -> dict:
         specs = specs[:1]
     return bench_global_starts(specs, params, limits, bounds, start,
                                n_starts=4 if quick else 32,
-                               shipped_starts=2 if quick else study.n_starts)
+                               shipped_starts=2 if quick else study.n_starts,
+                               seed=study.start_seed, shipped_sampling=study.start_sampling)
 
 
 @benchmark("periodic_global_starts")
@@ -127,7 +128,8 @@ def _bench_periodic_global_starts(quick: bool) -> dict:
     specs, params, limits, bounds, start = problem_inputs(study)
     return bench_global_starts(specs, params, limits, bounds, start,
                                n_starts=4 if quick else 32,
-                               shipped_starts=2 if quick else study.n_starts)
+                               shipped_starts=2 if quick else study.n_starts,
+                               seed=study.start_seed, shipped_sampling=study.start_sampling)
 
 
 @benchmark("periodic_design_wall_time")

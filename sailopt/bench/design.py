@@ -202,13 +202,14 @@ def bench_periodic_design(spec: dn.DesignSpec, params, limits, bounds, design0,
 
 
 def bench_global_starts(specs, params, limits, bounds, design0, n_starts: int = 32,
-                        shipped_starts: int = 4, seed: int = 20261213) -> dict:
+                        shipped_starts: int = 4, seed: int = 20261213,
+                        shipped_sampling: str = "perturbed") -> dict:
     """The multi-start of each sail count (issue 18): ``n_starts`` space-filling starts
     (:func:`design.strategy.start_designs`), with the fraction of failed starts (target ≤ 5 %),
     the best-basin hit rate (starts that reached the best basin's objective and design), the
-    best and second-best basins; and the study's own answer (``shipped_starts`` perturbed
-    starts, the shipped default) against the best of the space-filling search (target: within
-    0.1 %). Wall times are of this machine and its load."""
+    best and second-best basins; and the study's own answer (``shipped_starts`` starts drawn
+    as ``shipped_sampling`` says, the study's) against the best of the space-filling search
+    (target: within 0.1 %). Wall times are of this machine and its load."""
     from ..problems.design.starts import basin_summary
 
     per_count = []
@@ -219,7 +220,8 @@ def bench_global_starts(specs, params, limits, bounds, design0, n_starts: int = 
         wall = time.perf_counter() - t0
         summary = basin_summary(sol.starts)
         t1 = time.perf_counter()
-        shipped = dn.solve_design(spec, params, limits, bounds, design0, n_starts=shipped_starts)
+        shipped = dn.solve_design(spec, params, limits, bounds, design0, n_starts=shipped_starts,
+                                  start_sampling=shipped_sampling, seed=seed)
         shipped_wall = time.perf_counter() - t1
         best = summary["best"]["objective"] if summary["best"] else None
         gap = (None if best is None or not shipped.ok
@@ -236,7 +238,8 @@ def bench_global_starts(specs, params, limits, bounds, design0, n_starts: int = 
                                       if summary["second_best"] else None),
             "n_basins": summary["n_basins"], "summary": summary["summary"],
             "objective_unit": dn.OBJECTIVE_UNITS[spec.objective],
-            "shipped_starts": shipped_starts, "shipped_status": shipped.return_status,
+            "shipped_starts": shipped_starts, "shipped_sampling": shipped_sampling,
+            "shipped_status": shipped.return_status,
             "shipped_objective": shipped.objective_value if shipped.ok else None,
             "shipped_wall_time_s": shipped_wall,
             "shipped_shortfall_relative_to_best": gap})
