@@ -42,9 +42,13 @@ def test_quantity_is_a_float_with_its_unit():
 
 
 def test_design_problem_reproduces_the_shipped_aep():
-    """The issue's one-liner: the shipped quasi-static design's AEP, from the study file."""
+    """The issue's one-liner: the shipped quasi-static design's AEP, from the study (its kept
+    sail count only: each count is solved on its own, so the kept one's starts and end are the
+    shipped run's; the whole study is the regression test's)."""
     shipped = json.loads((ROOT / "results/seed_1kw_design/result.json").read_text())
-    solution = sailopt.DesignProblem.from_study(str(ROOT / "studies/seed_1kw_design.yaml")).solve()
+    study = yaml.safe_load((ROOT / "studies/seed_1kw_design.yaml").read_text())
+    study["n_sails"] = [int(shipped["design"]["n_sails"]["value"])]
+    solution = sailopt.DesignProblem.from_study(study).solve()
     assert solution.ok
     assert solution.kpis["aep_kWh"] == pytest.approx(shipped["kpis"]["aep_kWh"], rel=1e-9)
     assert solution.kpis["aep_kWh"].unit == "kWh"

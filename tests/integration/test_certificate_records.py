@@ -25,12 +25,15 @@ def design_dir(tmp_path_factory):
     """A quasi-static design result written by the current code: the shipped study on the
     ring-wing aerodynamics, which has no aerodynamic scenarios (these tests are about the duals
     and the solver records; recomputing the fitted model's five scenario re-solves took about a
-    minute per check, and the scenarios' own edits are tested in test_aero_scenario_tamper)."""
+    minute per check, and the scenarios' own edits are tested in test_aero_scenario_tamper),
+    with two starts per sail count (the shipped six took this fixture 138 s; a non-kept start
+    is all the search-log tests need)."""
     import yaml
 
     base = tmp_path_factory.mktemp("design")
     study = yaml.safe_load((ROOT / "studies" / "seed_1kw_design.yaml").read_text())
     study["aerodynamics"] = {"model": "ring_wing", "stall_model": "seed"}
+    study["n_starts"] = 2
     path = base / "seed_1kw_design.yaml"
     path.write_text(yaml.safe_dump(study))
     out = base / "seed_1kw_design"
