@@ -44,12 +44,15 @@ def test_constants_as_parameters_evaluate_as_constants_built_in(name):
 
 
 def test_every_scenario_re_solves_the_designs_own_nlp():
-    """The scenarios of a quasi-static AEP design share its NLP (one build); models whose
-    constants are built in refuse other constants by name."""
+    """The scenarios of a quasi-static AEP design share its NLP (one build; one NLP of its
+    structure for a design that names its scenarios); models whose constants are built in
+    refuse other constants by name."""
     own = dn.design_nlp(SPEC)
     for name in ("disc_wing", "ring_ar1p0", "ring_ar1p5"):
         nlp, aero = scenarios.scenario_nlp(SPEC, name)
         assert nlp is own and aero == scenario(name).applied(FITTED.fitted_aero)
+    named = replace(SPEC, aero_scenarios=("disc_wing", "ring_ar1p0", "ring_ar1p5"))
+    assert len({id(scenarios.scenario_nlp(named, n)[0]) for n in named.aero_scenarios}) == 1
     ring = dn.design_nlp(replace(SPEC, constants=ModelConstants()))
     assert ring.aero_names == ()
     with pytest.raises(ValueError, match="aero must be None"):

@@ -4,8 +4,8 @@ the schedule re-optimised, and the parametric sensitivity of the objective to ev
 the fitted aerodynamic model.
 
 **AEP per scenario.** The scenario's constants replace the fitted model's attached-flow constants
-as the values of the NLP's aerodynamic parameters (:func:`scenario_nlp`: one NLP, the design's
-own where it is quasi-static, re-solved for every scenario; a build per scenario had taken
+as the values of the NLP's aerodynamic parameters (:func:`scenario_nlp`: one NLP of the
+design's structure, built once and re-solved for every scenario; a build per scenario had taken
 about 4 s of each scenario's 5–10 s); the design values (sail, mast, platform, springs, PTO, leg ratings,
 cylinders) are fixed at the design's (their bounds set to their values) and IPOPT re-optimises
 every bin's amplitude, windage and preload of the quasi-static model for the largest AEP,
