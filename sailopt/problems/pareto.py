@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import design as dn
+from .design.strategy import SAME_OPTIMUM_REL
 
 
 @dataclass
@@ -132,6 +133,25 @@ def rows_hold(nlp: dn.DesignNLP, sol: dn.DesignSolution, rel_tol: float = 1e-6) 
     return True
 
 
+def _refined(nlp: dn.DesignNLP, site, limits: dict, bounds: dict,
+             sol: dn.DesignSolution) -> tuple[dn.DesignSolution, int]:
+    """(the better of a warm chain point ``sol`` and IPOPT cold from its x, the cold solve's
+    iterations). A warm start keeps IPOPT near the neighbour's active set and ends at a nearby
+    KKT point; cold from the same x the barrier re-centres and can leave it. Measured on the
+    shipped front (``pareto_aep_cost``): cold from every converged warm point from ε = 1933 up
+    ended 0.5-0.6 % higher (e.g. 104.994 → 105.638 kWh at the chosen point), 18-56
+    iterations, 0.6-2.0 s; a softer warm start (μ_init 1e-2, bound push 1e-4) did not."""
+    again = nlp.solve(site, limits, bounds, sol.x)
+    if not again.ok:
+        return sol, again.iterations
+    sign = 1.0 if nlp.spec.objective == "aep" else -1.0
+    if sign * again.objective_value <= sign * sol.objective_value + SAME_OPTIMUM_REL * abs(
+            sol.objective_value):
+        return sol, again.iterations
+    better = dn.settle_flat_directions(nlp, dn.trim_windage(nlp, again, site), site)
+    return better, again.iterations
+
+
 def epsilon_chain(spec: dn.DesignSpec, site, limits: dict, bounds: dict, design0: dict,
                   epsilons: list[float], limit_name: str = "cost_budget", warm: bool = True,
                   done: list[FrontPoint] | None = None,
@@ -180,6 +200,8 @@ def epsilon_chain(spec: dn.DesignSpec, site, limits: dict, bounds: dict, design0
             iters, used_warm = sol.iterations, True
             if sol.ok:
                 sol = dn.settle_flat_directions(nlp, dn.trim_windage(nlp, sol, site), site)
+                sol, more = _refined(nlp, site, lim, bounds, sol)
+                iters += more
         if sol is None or not sol.ok:
             cold = dn.solve_design(spec, site, lim, bounds, design0, n_starts=n_starts)
             iters += sum(st["iterations"] for st in cold.stages)
