@@ -36,3 +36,26 @@ def check_failures(result_dir: Path, capsys) -> tuple[int, list[str]]:
     cap = capsys.readouterr()
     assert "Traceback" not in cap.out + cap.err
     return rc, [ln for ln in cap.out.splitlines() if "FAIL" in ln]
+
+
+def optimum_central_difference(spec, site, limits, bounds, start, name: str,
+                               rel_step: float) -> float:
+    """(AEP*(c + h) − AEP*(c − h)) / 2h (J per the constant's unit): the design NLP of ``spec``
+    with the fitted constant ``name`` moved by ±h = ``rel_step`` · |c|, each re-solved warm
+    from ``start`` (a converged solution) and asserted to converge."""
+    import dataclasses
+
+    from sailopt.problems import design as dn
+
+    k = spec.constants
+    value = getattr(k.fitted_aero, name)
+    h = rel_step * abs(value)
+    aeps = []
+    for sign in (1.0, -1.0):
+        kc = dataclasses.replace(k, fitted_aero=dataclasses.replace(
+            k.fitted_aero, **{name: value + sign * h}))
+        nlp = dn.design_nlp(dataclasses.replace(spec, constants=kc))
+        end = nlp.solve(site, limits, bounds, start.x, start.lam_x, start.lam_g, warm=True)
+        assert end.ok, end.return_status
+        aeps.append(end.outputs["aep_J"])
+    return (aeps[0] - aeps[1]) / (2 * h)

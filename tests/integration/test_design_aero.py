@@ -12,6 +12,7 @@ from sailopt.physics import tilt as dm
 from sailopt.physics.aero import FittedRingWingAero, RingWingAero
 from sailopt.problems import design as dn
 from sailopt.problems.design import scenarios as sc
+from tests.aero_small import optimum_central_difference
 from tests.integration.test_design import BOUNDS, LIMITS, START  # test_design's small design
 
 SITE = dn.Site(air_density_kg_m3=1.225, wind_scale_m_s=3.5, wind_shape=0.0,
@@ -49,17 +50,7 @@ def test_aep_sensitivity_is_the_envelope_theorem(plain):
     sens = {r["constant"]: r for r in sc.aero_sensitivities(SPEC, SITE, plain.x, plain.lam_g)}
     largest = max(abs(r["d_objective_d_constant"]) for r in sens.values())
     for name in ("zero_lift_drag_coefficient", "lift_slope_factor"):
-        value = getattr(FITTED.fitted_aero, name)
-        h = 1e-4 * abs(value)
-        aeps = []
-        for sign in (1.0, -1.0):
-            k = dataclasses.replace(FITTED, fitted_aero=dataclasses.replace(
-                FITTED.fitted_aero, **{name: value + sign * h}))
-            nlp = dn.design_nlp(dataclasses.replace(SPEC, constants=k))
-            end = nlp.solve(SITE, LIMITS, BOUNDS, plain.x, plain.lam_x, plain.lam_g, warm=True)
-            assert end.ok, end.return_status
-            aeps.append(end.outputs["aep_J"])
-        fd = (aeps[0] - aeps[1]) / (2 * h)
+        fd = optimum_central_difference(SPEC, SITE, LIMITS, BOUNDS, plain, name, 1e-4)
         assert sens[name]["d_objective_d_constant"] == pytest.approx(
             fd, rel=1e-2, abs=1e-3 * largest)
 

@@ -211,12 +211,11 @@ def test_periodic_aero_sensitivities_are_the_envelope_theorem(periodic_result):
     1e-3 (measured: 2e-9 and 7e-7). IPOPT's own multipliers of a warm re-solve give the same
     sensitivities (measured within 6e-8; 1e-5 asserted, plus 1e-6 of the largest for the stall
     constants' near-zero ones, which IPOPT's multipliers of rows near their bounds move)."""
-    import dataclasses
-
     from sailopt.config.loader import load_study
     from sailopt.problems import design as dn
     from sailopt.problems.design import scenarios as sc
     from sailopt.studies.design_rebuild import rebuilt_solution
+    from tests.aero_small import optimum_central_difference
 
     r = json.loads((periodic_result / "result.json").read_text())
     study = load_study(periodic_result.parent / "study.yaml")
@@ -230,19 +229,9 @@ def test_periodic_aero_sensitivities_are_the_envelope_theorem(periodic_result):
     for e in sc.aero_sensitivities(spec, site, again.x, again.lam_g):
         assert stored[e["constant"]] == pytest.approx(e["d_objective_d_constant"], rel=1e-5,
                                                       abs=1e-6 * largest), e["constant"]
-    k = spec.constants
     for name in ("zero_lift_drag_coefficient", "lift_slope_factor"):
-        value = getattr(k.fitted_aero, name)
-        h = 1e-3 * abs(value)
-        aeps = []
-        for sign in (1.0, -1.0):
-            kc = dataclasses.replace(k, fitted_aero=dataclasses.replace(
-                k.fitted_aero, **{name: value + sign * h}))
-            nlp = dn.design_nlp(dataclasses.replace(spec, constants=kc))
-            end = nlp.solve(site, limits, bounds, again.x, again.lam_x, again.lam_g, warm=True)
-            assert end.ok, end.return_status
-            aeps.append(end.outputs["aep_J"])
-        assert stored[name] == pytest.approx((aeps[0] - aeps[1]) / (2 * h), rel=1e-3), name
+        fd = optimum_central_difference(spec, site, limits, bounds, again, name, 1e-3)
+        assert stored[name] == pytest.approx(fd, rel=1e-3), name
 
 
 def test_certificate_fails_on_an_edited_periodic_aero_sensitivity(periodic_result, tmp_path,
